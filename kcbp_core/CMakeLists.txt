@@ -1,0 +1,30 @@
+# kcbp_core: the geometry library, free of MuJoCo and GL.
+# CGAL is confined to hull_cgal.cc and mesh_io_cgal.cc (each takes ~20 s to compile).
+add_library(kcbp_core STATIC
+  src/approx_hull.cc
+  src/build.cc
+  src/halfspace.cc
+  src/hull_cgal.cc
+  src/kdop.cc
+  src/mesh_io_cgal.cc
+  src/normals.cc
+  src/sphere_partition.cc
+  src/support_search.cc
+  # collision (issue: collision core)
+  ${KCBP_COLLIDE_SOURCES}
+)
+target_include_directories(kcbp_core PUBLIC include)
+target_link_libraries(kcbp_core PUBLIC glm::glm Threads::Threads PRIVATE CGAL::CGAL embree)
+target_compile_definitions(kcbp_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+
+add_executable(kcbp tools/kcbp_main.cc tools/cmd_build.cc ${KCBP_CLI_SOURCES})
+target_link_libraries(kcbp PRIVATE kcbp_core)
+
+add_executable(kcbp_bench_build bench/bench_build.cc)
+target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
+
+if(KCBP_BUILD_TESTS)
+  foreach(t approx_hull build halfspace mesh_io normals sphere_partition support_search)
+    kcbp_test(test_${t} tests/test_${t}.cc LIBS kcbp_core)
+  endforeach()
+endif()

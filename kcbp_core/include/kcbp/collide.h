@@ -1,0 +1,89 @@
+// The question MuJoCo asks a collision function, answered for triangle meshes: which contacts
+// (position, unit normal from the first shape to the second, signed distance, negative when
+// penetrating) exist between two shapes within a margin, reduced to at most max_contacts.
+//
+// Every query runs on const, shared data and is safe from many threads at once.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "kcbp/mesh_io.h"
+#include "kcbp/support_search.h"
+
+namespace kcbp {
+
+// A rigid pose: world = rotation * local + translation.
+struct Pose {
+  glm::dmat3 rotation{1.0};
+  glm::dvec3 translation{0.0};
+  // From MuJoCo's geom_xpos (3) and row-major geom_xmat (9).
+  static Pose from_mujoco(const double* xpos, const double* xmat);
+};
+
+struct Contact {
+  glm::dvec3 pos{0.0};     // world frame, midway between the two surfaces
+  glm::dvec3 normal{0.0};  // world frame, unit, from shape A to shape B
+  double dist = 0.0;       // signed distance, negative when penetrating, at most the margin
+  int32_t tri_a = -1;      // triangle of A involved, -1 for a primitive
+  int32_t tri_b = -1;      // triangle of B involved, -1 for a primitive
+};
+
+struct MeshBvhOptions {
+  int k = 26;       // planes per node volume (k-CBP), [4, 1024]
+  int keep = -1;    // kept hull faces (thesis a); -1: default of BuildOptions
+  int grid = 10;    // approximate-hull grid (thesis xi)
+  int leaf = 4;     // triangles per leaf, [1, 64]
+  const SupportSearch* search = nullptr;  // nullptr: the fast CPU search
+};
+
+struct BvhStats {
+  int nodes = 0, leaves = 0, depth = 0;
+  double bytes_per_node = 0, build_ms = 0;
+};
+
+class MeshBvh;  // defined in bvh.h; immutable once built
+
+// Throws InputError naming mesh.name for a mesh it cannot use (no triangles, non-finite vertices,
+// bad options). Zero-area triangles, duplicate vertices, open and non-manifold meshes are accepted.
+std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvhOptions& options);
+BvhStats bvh_stats(const MeshBvh& bvh);
+
+// MuJoCo's primitive geoms with MuJoCo's size conventions (geom_size).
+enum class PrimitiveType { kSphere, kCapsule, kEllipsoid, kCylinder, kBox };
+struct Primitive {
+  PrimitiveType type = PrimitiveType::kSphere;
+  glm::dvec3 size{0.0};  // sphere (r), capsule (r, half-length along z), ellipsoid (rx, ry, rz),
+                         // cylinder (r, half-height along z), box (half-sizes)
+};
+
+struct CollideOptions {
+  double margin = 0.0;    // report pairs closer than this; contacts have dist <= margin
+  int max_contacts = 4;   // at most this many contacts after reduction (MuJoCo's cap), >= 1
+  bool want_pairs = false;      // also list the intersecting triangle pairs (slower)
+  bool boolean_only = false;    // stop at the first intersecting triangle pair
+};
+
+struct QueryStats {
+  int node_tests = 0, triangle_tests = 0;
+};
+
+struct CollideResult {
+  bool intersect = false;               // some triangle pair intersects (or touches)
+  std::vector<Contact> contacts;        // at most max_contacts, deepest first
+  std::vector<std::pair<int32_t, int32_t>> pairs;  // intersecting triangles, with want_pairs
+  QueryStats stats;
+};
+
+// Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
+int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b,
+            const CollideOptions& options, CollideResult& out_result);
+int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& b, const Pose& pose_b,
+            const CollideOptions& options, CollideResult& out_result);
+
+}  // namespace kcbp
