@@ -10,21 +10,25 @@ add_library(kcbp_core STATIC
   src/normals.cc
   src/sphere_partition.cc
   src/support_search.cc
-  # collision (issue: collision core)
-  ${KCBP_COLLIDE_SOURCES}
+  # collision
 )
 target_include_directories(kcbp_core PUBLIC include)
 target_link_libraries(kcbp_core PUBLIC glm::glm Threads::Threads PRIVATE CGAL::CGAL embree)
 target_compile_definitions(kcbp_core PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 
-add_executable(kcbp tools/kcbp_main.cc tools/cmd_build.cc ${KCBP_CLI_SOURCES})
+add_executable(kcbp tools/kcbp_main.cc tools/cmd_build.cc)
 target_link_libraries(kcbp PRIVATE kcbp_core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmd_collide.cc)
+  target_sources(kcbp PRIVATE tools/cmd_collide.cc)
+  target_compile_definitions(kcbp PRIVATE KCBP_HAVE_COLLIDE_CLI)
+endif()
 
 add_executable(kcbp_bench_build bench/bench_build.cc)
 target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
 
+set(KCBP_CORE_TESTS approx_hull build halfspace mesh_io normals sphere_partition support_search)
 if(KCBP_BUILD_TESTS)
-  foreach(t approx_hull build halfspace mesh_io normals sphere_partition support_search)
+  foreach(t ${KCBP_CORE_TESTS})
     kcbp_test(test_${t} tests/test_${t}.cc LIBS kcbp_core)
   endforeach()
 endif()

@@ -28,4 +28,7 @@ struct ConvexHull {
 // `what` names the input in that message.
 ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what = "point set");
 
+// Whether the points hold 4 affinely independent ones, decided with exact predicates. O(n).
+bool spans_volume(const std::vector<glm::dvec3>& points);
+
 }  // namespace kcbp

@@ -1,0 +1,219 @@
+#include "kcbp/build.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "kcbp/approx_hull.h"
+#include "kcbp/error.h"
+#include "kcbp/halfspace.h"
+#include "kcbp/hull.h"
+#include "kcbp/kdop.h"
+#include "kcbp/mesh_io.h"
+#include "kcbp/sphere_partition.h"
+
+namespace kcbp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+const SupportSearch& default_search() {
+  static const auto search = make_cpu_fast_search();
+  return *search;
+}
+
+void search_supports(const std::vector<glm::dvec3>& points, Polytope& io, const SupportSearch& search) {
+  SupportProblem problem;
+  problem.points = points.data();
+  problem.num_points = points.size();
+  problem.normals = io.normals.data();
+  problem.num_normals = io.normals.size();
+  SupportResult result;
+  search.search(problem, result);
+  io.offsets = result.offset;
+  io.support_index = result.index;
+}
+
+// A point strictly inside every plane: the mean of the distinct support points is inside the
+// polytope; when it lies on a plane (degenerate supports) the mean of all points is used, which is
+// strictly inside the hull of a set that spans volume.
+glm::dvec3 interior_point(const std::vector<glm::dvec3>& points, const Polytope& p) {
+  std::vector<uint32_t> ids = p.support_index;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  glm::dvec3 c(0.0);
+  for (uint32_t i : ids) c += points[i];
+  c /= static_cast<double>(ids.size());  // k >= 4 supports, at least one distinct
+  double scale = 0.0, slack = INFINITY;
+  for (size_t i = 0; i < p.normals.size(); ++i) {
+    const double s = p.offsets[i] - glm::dot(p.normals[i], c);
+    slack = std::min(slack, s);
+    scale = std::max(scale, std::fabs(s));
+  }
+  if (slack > 1e-9 * scale) return c;
+  c = glm::dvec3(0.0);
+  for (const auto& q : points) c += q;
+  return c / static_cast<double>(points.size());
+}
+
+Polytope polytope_of(const std::vector<glm::dvec3>& points, std::vector<glm::dvec3> normals, const SupportSearch& search) {
+  Polytope p;
+  p.normals = std::move(normals);
+  search_supports(points, p, search);
+  intersect_halfspaces(p, interior_point(points, p));
+  return p;
+}
+
+// Refinement beyond the thesis: gradient descent on the polytope's volume over the normals,
+// evaluated on the approximate hull's vertices (a few hundred points). Pivoting plane i about its
+// support point p_i, dV/dn_i = -A_i (g_i - p_i) with A_i the face's area and g_i its centroid, so
+// moving n_i towards (g_i - p_i) shrinks the volume. Planes that lost their face are re-aimed at
+// the polytope's vertex sticking out furthest beyond the points. A step is kept only when the
+// volume drops; the step grows on success and halves on failure.
+std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std::vector<glm::dvec3> normals, int iterations) {
+  const auto search = make_cpu_reference_search();
+  Polytope best;
+  try {
+    best = polytope_of(proxy, normals, *search);
+  } catch (const InputError&) {
+    return normals;
+  }
+  glm::dvec3 centre(0.0);
+  for (const auto& q : proxy) centre += q;
+  centre /= static_cast<double>(proxy.size());
+  double step = 0.2;  // largest rotation of any normal in one step, radians
+  for (int it = 0; it < iterations && step > 1e-4; ++it) {
+    std::vector<glm::dvec3> trial = best.normals;
+    std::vector<glm::dvec3> dir(trial.size(), glm::dvec3(0.0));
+    double longest = 0.0;
+    for (const auto& f : best.faces) {
+      double area = 0.0;
+      glm::dvec3 g(0.0);
+      const glm::dvec3 o = best.vertices[f.vertices[0]];
+      for (size_t i = 1; i + 1 < f.vertices.size(); ++i) {
+        const glm::dvec3 b = best.vertices[f.vertices[i]], c = best.vertices[f.vertices[i + 1]];
+        const double a = 0.5 * glm::length(glm::cross(b - o, c - o));
+        area += a, g += a * (o + b + c) / 3.0;
+      }
+      if (area <= 0) continue;
+      g /= area;
+      const glm::dvec3 n = best.normals[f.plane];
+      glm::dvec3 t = g - proxy[best.support_index[f.plane]];
+      t -= n * glm::dot(n, t);
+      dir[f.plane] = area * t;
+      longest = std::max(longest, glm::length(dir[f.plane]));
+    }
+    if (longest <= 0) break;
+    for (size_t i = 0; i < trial.size(); ++i) trial[i] = glm::normalize(trial[i] + (step / longest) * dir[i]);
+    // Re-aim planes without a face at the vertex that sticks out most beyond the proxy points.
+    for (uint32_t r : best.redundant_planes) {
+      double worst = 0.0;
+      for (const auto& v : best.vertices) {
+        const glm::dvec3 u = glm::normalize(v - centre);
+        double support = -INFINITY;
+        for (const auto& q : proxy) support = std::max(support, glm::dot(u, q));
+        const double excess = glm::dot(u, v) - support;
+        if (excess > worst) worst = excess, trial[r] = u;
+      }
+    }
+    try {
+      Polytope candidate = polytope_of(proxy, trial, *search);
+      if (candidate.volume < best.volume) {
+        best = std::move(candidate);
+        step *= 1.25;
+        continue;
+      }
+    } catch (const InputError&) {
+      // The trial lost boundedness: treat it as a failed step.
+    }
+    step *= 0.5;
+  }
+  return best.normals;
+}
+
+int resolve_keep(const BuildOptions& o) { return o.keep >= 0 ? o.keep : std::min(6, o.k / 4); }
+
+}  // namespace
+
+void check_build_options(const BuildOptions& o) {
+  if (o.k < 4 || o.k > 1024) throw InputError("option k must be an integer in [4, 1024], got " + std::to_string(o.k));
+  if (o.keep < -1 || o.keep > o.k)
+    throw InputError("option a (keep) must be in [0, k=" + std::to_string(o.k) + "], got " + std::to_string(o.keep));
+  if (o.grid < 1 || o.grid > 1000) throw InputError("option grid (xi) must be an integer in [1, 1000], got " + std::to_string(o.grid));
+  if (o.refine_iterations < 0 || o.refine_iterations > 100000)
+    throw InputError("option refine must be in [0, 100000], got " + std::to_string(o.refine_iterations));
+}
+
+void check_point_set(const std::vector<glm::dvec3>& points, const std::string& what) {
+  if (points.empty()) throw InputError(what + ": no points");
+  check_finite(points, what);
+  if (points.size() < 4 || !spans_volume(points))
+    throw InputError(what + ": the set has no volume (fewer than 4 affinely independent points: flat, collinear or repeated)");
+}
+
+BuildResult build_from_normals(const std::vector<glm::dvec3>& points, std::vector<glm::dvec3> normals,
+                               const SupportSearch* search, const std::string& what) {
+  check_point_set(points, what);
+  BuildResult out;
+  out.polytope.normals = std::move(normals);
+  auto t0 = Clock::now();
+  search_supports(points, out.polytope, search ? *search : default_search());
+  out.timings.search_ms = ms_since(t0);
+  t0 = Clock::now();
+  intersect_halfspaces(out.polytope, interior_point(points, out.polytope));
+  out.timings.intersect_ms = ms_since(t0);
+  return out;
+}
+
+BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions& options, const std::string& what) {
+  check_build_options(options);
+  check_point_set(points, what);
+  auto t0 = Clock::now();
+  ApproxHull approx;
+  try {
+    approx = approximate_hull(points, options.grid);
+  } catch (const InputError&) {
+    // The grid extremes can all lie in one plane while the set does not (one point off a
+    // tilted plane, hidden inside its cell's range): use the exact hull instead.
+    approx.hull = exact_hull(points, what.c_str());
+    approx.extreme_points = approx.hull.source;
+  }
+  const double approx_ms = ms_since(t0);
+  t0 = Clock::now();
+  const std::vector<HullFace> faces = approx.hull.merged_faces();
+  KmeansStatus kmeans;
+  std::vector<glm::dvec3> normals = cluster_normals(faces, options.k, resolve_keep(options), options.kmeans, &kmeans);
+  const double kmeans_ms = ms_since(t0);
+  t0 = Clock::now();
+  if (options.refine_iterations > 0) normals = refine_normals(approx.hull.points, normals, options.refine_iterations);
+  const double refine_ms = ms_since(t0);
+
+  BuildResult out;
+  try {
+    out = build_from_normals(points, normals, options.search, what);
+  } catch (const InputError&) {
+    // k-means can leave a direction uncovered when the hull has few faces: the equal-area
+    // normals always surround the origin, so they always bound the points.
+    out = build_from_normals(points, equal_area_normals(options.k), options.search, what);
+  }
+  out.timings.approx_hull_ms = approx_ms;
+  out.timings.kmeans_ms = kmeans_ms;
+  out.timings.refine_ms = refine_ms;
+  out.kmeans = kmeans;
+  out.approx_hull_faces = static_cast<int>(faces.size());
+  return out;
+}
+
+BuildResult build_kdop(const std::vector<glm::dvec3>& points, int k, const std::string& what, const SupportSearch* search) {
+  return build_from_normals(points, kdop_normals(k), search, what);
+}
+
+BuildResult build_equal_area(const std::vector<glm::dvec3>& points, int k, const std::string& what, const SupportSearch* search) {
+  if (k < 4 || k > 1024) throw InputError("option k must be an integer in [4, 1024], got " + std::to_string(k));
+  return build_from_normals(points, equal_area_normals(k), search, what);
+}
+
+}  // namespace kcbp

@@ -1,0 +1,157 @@
+#include "kcbp/halfspace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include <glm/geometric.hpp>
+
+#include "kcbp/error.h"
+#include "kcbp/hull.h"
+
+namespace kcbp {
+
+void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
+  const size_t k = io.normals.size();
+  if (k < 4 || io.offsets.size() != k)
+    throw InputError("half-space intersection: need at least 4 planes with one offset each, got " + std::to_string(k) +
+                     " normals and " + std::to_string(io.offsets.size()) + " offsets");
+  // Length scale of the problem, for the one tolerance below.
+  double scale = 0.0;
+  for (size_t i = 0; i < k; ++i) scale = std::max(scale, std::fabs(io.offsets[i] - glm::dot(io.normals[i], c)));
+  std::vector<glm::dvec3> dual(k);
+  for (size_t i = 0; i < k; ++i) {
+    const double s = io.offsets[i] - glm::dot(io.normals[i], c);
+    // s > 0 is the definition of "c strictly inside"; it also guards the division.
+    if (!(s > 1e-12 * scale))
+      throw InputError("half-space intersection: the interior point is not strictly inside plane " + std::to_string(i));
+    dual[i] = io.normals[i] / s;
+  }
+  ConvexHull hull;
+  try {
+    hull = exact_hull(dual, "dual points");
+  } catch (const InputError&) {
+    throw InputError("half-space intersection: the planes bound no volume (their normals do not surround the origin)");
+  }
+  // Every dual facet a.q = h with h > 0 gives the polytope vertex c + a / h; h <= 0 means the
+  // origin is outside the dual hull, i.e. the normals leave a direction unbounded.
+  const size_t nt = hull.triangles.size();
+  std::vector<glm::dvec3> facet_vertex(nt), facet_normal(nt);
+  double dual_size = 0.0;
+  for (const auto& q : hull.points) dual_size = std::max(dual_size, glm::length(q));
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = hull.triangles[t];
+    const glm::dvec3 a = glm::cross(hull.points[tri[1]] - hull.points[tri[0]], hull.points[tri[2]] - hull.points[tri[0]]);
+    const double h = glm::dot(a, hull.points[tri[0]]);
+    const double len = glm::length(a);
+    if (!(h > 1e-12 * len * dual_size))
+      throw InputError("half-space intersection: the planes do not bound a finite polytope (unbounded direction)");
+    facet_vertex[t] = c + a / h;
+    facet_normal[t] = a / len;  // len > 0: h > 0 above implies a != 0
+  }
+  // Coplanar dual facets (several planes through one vertex) are one polytope vertex: merge
+  // edge-adjacent facets whose planes agree.
+  std::vector<uint32_t> parent(nt);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_facet;
+  for (size_t t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) edge_facet[{hull.triangles[t][e], hull.triangles[t][(e + 1) % 3]}] = static_cast<uint32_t>(t);
+  constexpr double kCoplanar = 1e-10;  // relative to the dual hull's size
+  for (size_t t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) {
+      const auto it = edge_facet.find({hull.triangles[t][(e + 1) % 3], hull.triangles[t][e]});
+      if (it == edge_facet.end()) continue;
+      const auto& other = hull.triangles[it->second];
+      double off = 0.0;
+      for (uint32_t v : other) off = std::max(off, std::fabs(glm::dot(facet_normal[t], hull.points[v] - hull.points[hull.triangles[t][0]])));
+      if (off <= kCoplanar * dual_size) parent[find(static_cast<uint32_t>(t))] = find(it->second);
+    }
+  std::map<uint32_t, uint32_t> vertex_of_root;
+  std::vector<uint32_t> facet_to_vertex(nt);
+  std::vector<glm::dvec3> sum;
+  std::vector<int> count;
+  for (size_t t = 0; t < nt; ++t) {
+    const auto [it, fresh] = vertex_of_root.emplace(find(static_cast<uint32_t>(t)), static_cast<uint32_t>(sum.size()));
+    if (fresh) sum.emplace_back(0.0), count.push_back(0);
+    facet_to_vertex[t] = it->second;
+    sum[it->second] += facet_vertex[t];
+    ++count[it->second];
+  }
+  io.vertices.resize(sum.size());
+  for (size_t v = 0; v < sum.size(); ++v) io.vertices[v] = sum[v] / static_cast<double>(count[v]);
+
+  // Faces: the facets around each dual hull vertex, in order, mapped to polytope vertices.
+  std::vector<std::map<uint32_t, uint32_t>> next_facet(hull.points.size());  // around dual vertex: second vertex -> facet
+  for (size_t t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) next_facet[hull.triangles[t][e]][hull.triangles[t][(e + 1) % 3]] = static_cast<uint32_t>(t);
+  io.faces.clear();
+  std::vector<bool> has_face(k, false);
+  for (size_t dv = 0; dv < hull.points.size(); ++dv) {
+    const auto& around = next_facet[dv];
+    if (around.empty()) continue;
+    std::vector<uint32_t> ring;
+    uint32_t t = around.begin()->second;
+    for (size_t steps = 0; steps < around.size(); ++steps) {
+      const uint32_t v = facet_to_vertex[t];
+      if (ring.empty() || ring.back() != v) ring.push_back(v);
+      // Facet (dv, a, b) is followed around dv by the facet whose edge leaves dv towards b.
+      const auto& tri = hull.triangles[t];
+      const int at = tri[0] == dv ? 0 : tri[1] == dv ? 1 : 2;
+      const auto it = around.find(tri[(at + 2) % 3]);
+      if (it == around.end()) break;
+      t = it->second;
+    }
+    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    if (ring.size() < 3) continue;
+    PolytopeFace face;
+    face.plane = hull.source[dv];
+    face.vertices = ring;
+    // Orient counter-clockwise seen from outside (Newell normal along the plane's normal).
+    glm::dvec3 newell(0.0);
+    for (size_t i = 0; i < ring.size(); ++i) newell += glm::cross(io.vertices[ring[i]], io.vertices[ring[(i + 1) % ring.size()]]);
+    if (glm::dot(newell, io.normals[face.plane]) < 0) std::reverse(face.vertices.begin(), face.vertices.end());
+    has_face[face.plane] = true;
+    io.faces.push_back(std::move(face));
+  }
+  io.redundant_planes.clear();
+  for (size_t i = 0; i < k; ++i)
+    if (!has_face[i]) io.redundant_planes.push_back(static_cast<uint32_t>(i));
+  std::vector<std::set<uint32_t>> adjacent(io.vertices.size());
+  io.volume = 0.0;
+  for (const auto& f : io.faces) {
+    for (size_t i = 0; i < f.vertices.size(); ++i) {
+      const uint32_t a = f.vertices[i], b = f.vertices[(i + 1) % f.vertices.size()];
+      adjacent[a].insert(b), adjacent[b].insert(a);
+    }
+    for (size_t i = 1; i + 1 < f.vertices.size(); ++i)
+      io.volume += glm::dot(io.vertices[f.vertices[0]] - c,
+                            glm::cross(io.vertices[f.vertices[i]] - c, io.vertices[f.vertices[i + 1]] - c)) / 6.0;
+  }
+  io.neighbors.assign(io.vertices.size(), {});
+  for (size_t v = 0; v < adjacent.size(); ++v) io.neighbors[v].assign(adjacent[v].begin(), adjacent[v].end());
+}
+
+std::vector<glm::dvec3> enumerate_vertices(const std::vector<glm::dvec3>& n, const std::vector<double>& d, double tolerance) {
+  const size_t k = n.size();
+  std::vector<glm::dvec3> out;
+  for (size_t i = 0; i < k; ++i)
+    for (size_t j = i + 1; j < k; ++j)
+      for (size_t l = j + 1; l < k; ++l) {
+        // Cramer's rule (thesis eq. 2-4) written with cross products: x = sum d_i (n_j x n_l) / det.
+        const glm::dvec3 c_jl = glm::cross(n[j], n[l]), c_li = glm::cross(n[l], n[i]), c_ij = glm::cross(n[i], n[j]);
+        const double det = glm::dot(n[i], c_jl);
+        if (std::fabs(det) < 1e-12) continue;  // (near-)parallel planes meet in no single point
+        const glm::dvec3 x = (d[i] * c_jl + d[j] * c_li + d[l] * c_ij) / det;
+        bool inside = true;
+        for (size_t m = 0; m < k && inside; ++m) inside = glm::dot(n[m], x) <= d[m] + tolerance;
+        if (!inside) continue;
+        if (std::none_of(out.begin(), out.end(), [&](const glm::dvec3& y) { return glm::length(y - x) <= tolerance; }))
+          out.push_back(x);
+      }
+  return out;
+}
+
+}  // namespace kcbp

@@ -1,0 +1,149 @@
+// Exact hulls through CGAL. This file and mesh_io_cgal.cc are the only ones that include CGAL.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <cstring>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "kcbp/error.h"
+#include "kcbp/hull.h"
+
+namespace kcbp {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+
+Point to_cgal(const glm::dvec3& p) { return Point(p.x, p.y, p.z); }
+
+// Key for finding a hull vertex's input index: the exact bits of its coordinates.
+struct BitsKey {
+  uint64_t b[3];
+  bool operator==(const BitsKey& o) const { return b[0] == o.b[0] && b[1] == o.b[1] && b[2] == o.b[2]; }
+};
+struct BitsHash {
+  size_t operator()(const BitsKey& k) const { return k.b[0] * 0x9E3779B97F4A7C15ull ^ (k.b[1] + 0x632BE59BD9B4E019ull) * 31 ^ k.b[2]; }
+};
+BitsKey key_of(double x, double y, double z) {
+  BitsKey k;
+  // +0.0 turns -0.0 into 0.0 so that the two compare as the same point, as CGAL does.
+  const double c[3] = {x + 0.0, y + 0.0, z + 0.0};
+  for (int i = 0; i < 3; ++i) std::memcpy(&k.b[i], &c[i], 8);
+  return k;
+}
+
+}  // namespace
+
+bool spans_volume(const std::vector<glm::dvec3>& points) {
+  const size_t n = points.size();
+  size_t i1 = 1, i2, i3;
+  while (i1 < n && to_cgal(points[i1]) == to_cgal(points[0])) ++i1;
+  if (i1 >= n) return false;
+  for (i2 = i1 + 1; i2 < n && CGAL::collinear(to_cgal(points[0]), to_cgal(points[i1]), to_cgal(points[i2])); ++i2) {}
+  if (i2 >= n) return false;
+  for (i3 = i2 + 1; i3 < n && CGAL::coplanar(to_cgal(points[0]), to_cgal(points[i1]), to_cgal(points[i2]), to_cgal(points[i3])); ++i3) {}
+  return i3 < n;
+}
+
+ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
+  if (!spans_volume(points))
+    throw InputError(std::string(what) + ": the points span no volume (fewer than 4 affinely independent points: flat, collinear or repeated)");
+  std::vector<Point> cgal_points;
+  cgal_points.reserve(points.size());
+  for (const auto& p : points) cgal_points.push_back(to_cgal(p));
+  Mesh mesh;
+  CGAL::convex_hull_3(cgal_points.begin(), cgal_points.end(), mesh);
+
+  std::unordered_map<BitsKey, uint32_t, BitsHash> first_index;
+  first_index.reserve(points.size() * 2);
+  for (size_t i = points.size(); i-- > 0;) first_index[key_of(points[i].x, points[i].y, points[i].z)] = static_cast<uint32_t>(i);
+
+  ConvexHull hull;
+  std::map<Mesh::Vertex_index, uint32_t> local;
+  for (auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    local[v] = static_cast<uint32_t>(hull.points.size());
+    hull.points.emplace_back(p.x(), p.y(), p.z());
+    hull.source.push_back(first_index.at(key_of(p.x(), p.y(), p.z())));
+  }
+  for (auto f : mesh.faces()) {
+    std::array<uint32_t, 3> tri{};
+    int i = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (i < 3) tri[i] = local[v];
+      ++i;
+    }
+    if (i == 3) hull.triangles.push_back(tri);
+  }
+  // Volume by tetrahedra from the hull's centroid (inside, so every term is non-negative).
+  glm::dvec3 c(0.0);
+  for (const auto& p : hull.points) c += p;
+  c /= static_cast<double>(hull.points.size());  // >= 4 points: spans_volume passed
+  for (const auto& t : hull.triangles)
+    hull.volume += glm::dot(hull.points[t[0]] - c, glm::cross(hull.points[t[1]] - c, hull.points[t[2]] - c)) / 6.0;
+  return hull;
+}
+
+std::vector<HullFace> ConvexHull::merged_faces() const {
+  // Union adjacent triangles whose planes agree to rounding; CGAL triangulates planar facets.
+  const size_t nt = triangles.size();
+  std::vector<glm::dvec3> normal(nt);
+  std::vector<double> area(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const glm::dvec3 cr = glm::cross(points[triangles[t][1]] - points[triangles[t][0]], points[triangles[t][2]] - points[triangles[t][0]]);
+    area[t] = 0.5 * glm::length(cr);
+    normal[t] = area[t] > 0 ? cr / (2.0 * area[t]) : glm::dvec3(0.0);
+  }
+  std::vector<uint32_t> parent(nt);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_owner;
+  for (size_t t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) edge_owner[{triangles[t][e], triangles[t][(e + 1) % 3]}] = static_cast<uint32_t>(t);
+  constexpr double kParallel = 1e-12;  // 1 - cos: planes that agree to about 1e-6 rad
+  for (size_t t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) {
+      auto it = edge_owner.find({triangles[t][(e + 1) % 3], triangles[t][e]});
+      if (it != edge_owner.end() && glm::dot(normal[t], normal[it->second]) > 1.0 - kParallel)
+        parent[find(static_cast<uint32_t>(t))] = find(it->second);
+    }
+  std::map<uint32_t, size_t> face_of_root;
+  std::vector<HullFace> faces;
+  std::vector<std::vector<uint32_t>> members;
+  for (size_t t = 0; t < nt; ++t) {
+    const uint32_t r = find(static_cast<uint32_t>(t));
+    auto [it, fresh] = face_of_root.emplace(r, faces.size());
+    if (fresh) faces.emplace_back(), members.emplace_back();
+    HullFace& f = faces[it->second];
+    f.normal += normal[t] * area[t];
+    f.area += area[t];
+    members[it->second].push_back(static_cast<uint32_t>(t));
+  }
+  for (size_t i = 0; i < faces.size(); ++i) {
+    HullFace& f = faces[i];
+    const double len = glm::length(f.normal);
+    f.normal = len > 0 ? f.normal / len : normal[members[i][0]];
+    // Boundary loop: directed edges whose reverse is not in the same face, chained.
+    std::map<uint32_t, uint32_t> next;
+    std::map<std::pair<uint32_t, uint32_t>, bool> inside;
+    for (uint32_t t : members[i])
+      for (int e = 0; e < 3; ++e) inside[{triangles[t][e], triangles[t][(e + 1) % 3]}] = true;
+    for (const auto& [edge, unused] : inside)
+      if (!inside.count({edge.second, edge.first})) next[edge.first] = edge.second;
+    if (next.empty()) continue;
+    uint32_t start = next.begin()->first, v = start;
+    do {
+      f.vertices.push_back(v);
+      v = next[v];
+    } while (v != start && f.vertices.size() <= next.size());
+  }
+  return faces;
+}
+
+}  // namespace kcbp
