@@ -1,0 +1,114 @@
+#include "collision_table.h"
+
+#include <algorithm>
+#include <mutex>
+
+#include <mujoco/mujoco.h>
+
+#include "kcbp/collide.h"
+#include "kcbp_collision.h"
+#include "model_build.h"
+
+namespace kcbp::plugin {
+namespace {
+
+// Written once inside std::call_once before any model can use kcbp, read-only afterwards.
+struct Table {
+  int slot = -1;
+  mjfCollision original[mjNGEOMTYPES][mjNGEOMTYPES] = {};
+};
+Table g_table;
+std::once_flag g_install_once;
+
+int KcbpInstance(const mjModel* m, int g) {
+  int inst = m->geom_plugin[g];
+  return (inst >= 0 && m->plugin[inst] == g_table.slot) ? inst : -1;
+}
+
+Primitive PrimitiveOfGeom(const mjModel* m, int g) {
+  Primitive p;
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE: p.type = PrimitiveType::kSphere; break;
+    case mjGEOM_CAPSULE: p.type = PrimitiveType::kCapsule; break;
+    case mjGEOM_ELLIPSOID: p.type = PrimitiveType::kEllipsoid; break;
+    case mjGEOM_CYLINDER: p.type = PrimitiveType::kCylinder; break;
+    default: p.type = PrimitiveType::kBox; break;
+  }
+  const mjtNum* size = m->geom_size + 3 * g;
+  p.size = glm::dvec3(size[0], size[1], size[2]);
+  return p;
+}
+
+Pose PoseOfGeom(const mjData* d, int g) { return Pose::from_mujoco(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g); }
+
+// MuJoCo's pair order puts the lower geom type first, so a primitive is always g1 against a
+// mesh g2; kcbp answers mesh-vs-primitive (normal from mesh to primitive), hence `flip`.
+int WriteContacts(const CollideResult& result, int count, bool flip, mjPreContact* con) {
+  for (int i = 0; i < count; ++i) {
+    const Contact& c = result.contacts[i];
+    double s = flip ? -1.0 : 1.0;
+    con[i].dist = c.dist;
+    for (int j = 0; j < 3; ++j) {
+      con[i].pos[j] = c.pos[j];
+      con[i].normal[j] = s * c.normal[j];
+      con[i].tangent[j] = 0;  // MuJoCo completes the frame from the normal
+    }
+  }
+  return count;
+}
+
+// `margin` is MuJoCo's margin + gap for the pair: kcbp reports everything closer than that and
+// MuJoCo's own mj_setContact then applies includemargin = margin - gap.
+int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtNum margin) {
+  int i1 = KcbpInstance(m, g1), i2 = KcbpInstance(m, g2);
+  mjfCollision original = g_table.original[m->geom_type[g1]][m->geom_type[g2]];
+  if (i1 < 0 && i2 < 0) return original(m, d, con, g1, g2, margin);
+
+  // Two instances on one pair: the lower instance id (declared first in MJCF) sets the pair's
+  // query settings; each geom's BVH keeps the build settings of its own instance.
+  int inst = (i1 >= 0 && (i2 < 0 || i1 <= i2)) ? i1 : i2;
+  const auto* self = reinterpret_cast<const KcbpCollision*>(d->plugin_data[inst]);
+  const ModelBuild& build = self->build();
+  const InstanceConfig& config = build.configs[inst];
+
+  // The engine sized `con` with mj_maxContact; writing past it corrupts the heap.
+  int cap = mj_maxContact(m, g1, g2, margin > 0);
+  if (config.maxcontact > 0) cap = std::min(cap, config.maxcontact);
+  if (cap <= 0) return 0;
+
+  bool mesh1 = m->geom_type[g1] == mjGEOM_MESH;
+  const MeshBvh* bvh1 = mesh1 ? build.geom_bvh[g1].get() : nullptr;
+  const MeshBvh* bvh2 = build.geom_bvh[g2].get();
+  // A BVH is missing only for pairs the plan ruled out (e.g. mj_geomDistance on geoms whose
+  // contype/conaffinity never meet): MuJoCo's hull answer is the best available there.
+  if (!bvh2 || (mesh1 && !bvh1)) return original(m, d, con, g1, g2, margin);
+
+  CollideOptions options;
+  options.margin = margin;
+  options.max_contacts = cap;
+  CollideResult result;
+  try {
+    int n = mesh1 ? collide(*bvh1, PoseOfGeom(d, g1), *bvh2, PoseOfGeom(d, g2), options, result)
+                  : collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result);
+    n = std::min({n, cap, static_cast<int>(result.contacts.size())});
+    return WriteContacts(result, n, /*flip=*/!mesh1, con);
+  } catch (...) {
+    // Only a non-finite pose throws: the simulation has diverged and MuJoCo's own checks will
+    // report it; no exception may cross into C.
+    return 0;
+  }
+}
+
+}  // namespace
+
+void InstallCollisionTable(int slot) {
+  std::call_once(g_install_once, [slot] {
+    g_table.slot = slot;
+    for (int a = 0; a < mjNGEOMTYPES; ++a) {
+      for (int b = 0; b < mjNGEOMTYPES; ++b) g_table.original[a][b] = mjCOLLISIONFUNC[a][b];
+    }
+    for (int t = mjGEOM_SPHERE; t <= mjGEOM_MESH; ++t) mjCOLLISIONFUNC[t][mjGEOM_MESH] = Collide;
+  });
+}
+
+}  // namespace kcbp::plugin

@@ -1,0 +1,15 @@
+// kcbp's entries in MuJoCo's process-global collision table (mjCOLLISIONFUNC).
+//
+// kcbp replaces mesh-mesh and mesh-{sphere, capsule, ellipsoid, cylinder, box}. A pair is kcbp's
+// ("owned") when at least one of its geoms carries a kcbp.collision instance; every other pair
+// goes to the function that was in the table before, so models without kcbp are unchanged bit
+// for bit. Plane, hfield and sdf pairs are never touched.
+#pragma once
+
+namespace kcbp::plugin {
+
+// Saves the current entries and installs kcbp's, once per process (std::call_once); `slot` is
+// kcbp.collision's registered plugin slot, used to recognise owned pairs.
+void InstallCollisionTable(int slot);
+
+}  // namespace kcbp::plugin

@@ -1,0 +1,41 @@
+// The settings of one kcbp.collision instance, read from its MJCF <config> keys.
+// Every key is optional; the defaults below are the documented ones (plugin/README.md).
+#pragma once
+#include <array>
+#include <string>
+
+#include <mujoco/mjmodel.h>
+
+namespace kcbp::plugin {
+
+// Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
+inline constexpr int kNumConfigKeys = 10;
+inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
+    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose"};
+
+struct InstanceConfig {
+  std::string name;         // instance name from MJCF, used in every message
+  // How each mesh's bounding-volume hierarchy is built (see kcbp::MeshBvhOptions).
+  int k = 26;               // planes per node volume, [4, 1024]
+  int keep = -1;            // the thesis's a (largest hull faces kept as normals); -1: min(6, k / 4)
+  int grid = 10;            // the thesis's xi (approximate-hull grid cells per side), [1, 1000]
+  int leaf = 4;             // triangles per leaf, [1, 64]
+  std::string backend = "auto";  // support search: auto, cpu, gl-zbuffer, gl-pingpong, gl-compute
+  std::string gl = "auto";       // GL context for the gl-* backends: auto, egl, osmesa
+  // How each pair is answered.
+  int maxcontact = 0;       // contacts per pair, [1, 64], further clamped to mj_maxContact; 0: the cap
+  // Visualisation: the BVH nodes at this depth (0 = root) are drawn; -1: off.
+  int vis_depth = -1;
+  int vis_geom = -1;        // draw only this geom id; -1: every geom of the instance
+  bool verbose = false;     // log build times to stderr (also env KCBP_VERBOSE=1)
+
+  // The build settings only: two geoms whose build keys are equal share one BVH per mesh.
+  std::string BuildKey() const;
+};
+
+// Reads and checks every key of `instance`. On a bad value returns false and writes
+//   kcbp.collision instance 'NAME': config 'KEY' must be ..., got 'VALUE'
+// into *error.
+bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error);
+
+}  // namespace kcbp::plugin
