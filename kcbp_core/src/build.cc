@@ -67,6 +67,50 @@ Polytope polytope_of(const std::vector<glm::dvec3>& points, std::vector<glm::dve
   return p;
 }
 
+// The tangent direction that tilting plane (n, d) should take to shrink the polytope, given its
+// face centroid g: away from the touching points towards g. When several points touch (a plateau:
+// the plane lies on a hull face) the plane can pivot about any of them, so the first-order gain is
+// g's distance from the touching points' hull within the plane; inside it no tilt helps.
+glm::dvec3 pivot_direction(const std::vector<glm::dvec3>& proxy, const glm::dvec3& n, double d, const glm::dvec3& g) {
+  glm::dvec3 u = std::fabs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  u = glm::normalize(u - n * glm::dot(n, u));
+  const glm::dvec3 v = glm::cross(n, u);
+  double size = 0.0;
+  for (const auto& q : proxy) size = std::max(size, std::fabs(glm::dot(n, q)));
+  const double touch = 1e-9 * std::max(size, std::fabs(d));  // same length scale as the intersection's
+  struct P2 { double x, y; };
+  std::vector<P2> pts;
+  for (const auto& q : proxy)
+    if (glm::dot(n, q) >= d - touch) pts.push_back({glm::dot(u, q), glm::dot(v, q)});
+  const P2 gp{glm::dot(u, g), glm::dot(v, g)};
+  // Andrew's monotone chain for the touching points' hull (counter-clockwise).
+  std::sort(pts.begin(), pts.end(), [](const P2& a, const P2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  auto cross = [](const P2& o, const P2& a, const P2& b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); };
+  std::vector<P2> h(2 * pts.size() + 1);
+  size_t m = 0;
+  for (size_t i = 0; i < pts.size(); h[m++] = pts[i++])
+    while (m >= 2 && cross(h[m - 2], h[m - 1], pts[i]) <= 0) --m;
+  for (size_t i = pts.size() - 1, lower = m + 1; i-- > 0; h[m++] = pts[i])
+    while (m >= lower && cross(h[m - 2], h[m - 1], pts[i]) <= 0) --m;
+  if (m > 1) --m;  // the last point repeats the first
+  h.resize(m);
+  if (h.empty()) return glm::dvec3(0.0);
+  bool inside = h.size() >= 3;
+  for (size_t i = 0; i < h.size() && inside; ++i) inside = cross(h[i], h[(i + 1) % h.size()], gp) >= 0;
+  if (inside) return glm::dvec3(0.0);
+  P2 best = h[0];
+  double best_d2 = INFINITY;
+  for (size_t i = 0; i < h.size(); ++i) {
+    const P2 a = h[i], b = h[(i + 1) % h.size()];
+    const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
+    const double s = len2 > 0 ? std::clamp(((gp.x - a.x) * ex + (gp.y - a.y) * ey) / len2, 0.0, 1.0) : 0.0;  // len2 > 0 guards
+    const P2 c{a.x + s * ex, a.y + s * ey};
+    const double d2 = (gp.x - c.x) * (gp.x - c.x) + (gp.y - c.y) * (gp.y - c.y);
+    if (d2 < best_d2) best_d2 = d2, best = c;
+  }
+  return (gp.x - best.x) * u + (gp.y - best.y) * v;
+}
+
 // Refinement beyond the thesis: gradient descent on the polytope's volume over the normals,
 // evaluated on the approximate hull's vertices (a few hundred points). Pivoting plane i about its
 // support point p_i, dV/dn_i = -A_i (g_i - p_i) with A_i the face's area and g_i its centroid, so
@@ -101,8 +145,7 @@ std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std
       if (area <= 0) continue;
       g /= area;
       const glm::dvec3 n = best.normals[f.plane];
-      glm::dvec3 t = g - proxy[best.support_index[f.plane]];
-      t -= n * glm::dot(n, t);
+      const glm::dvec3 t = pivot_direction(proxy, n, best.offsets[f.plane], g);
       dir[f.plane] = area * t;
       longest = std::max(longest, glm::length(dir[f.plane]));
     }

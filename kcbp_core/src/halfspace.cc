@@ -35,45 +35,53 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
   } catch (const InputError&) {
     throw InputError("half-space intersection: the planes bound no volume (their normals do not surround the origin)");
   }
-  // Every dual facet a.q = h with h > 0 gives the polytope vertex c + a / h; h <= 0 means the
-  // origin is outside the dual hull, i.e. the normals leave a direction unbounded.
+  // Every dual facet a.q = h with h > 0 gives the polytope vertex c + a / h; h <= 0 on a proper
+  // facet means the origin is outside the dual hull, i.e. the normals leave a direction unbounded.
+  // Rounded dual points make near-degenerate facets real: three planes through (nearly) one line
+  // give a sliver facet whose vertex is ill-conditioned. Such a vertex is kept only when it lies
+  // inside every plane (to the tolerance below); a sliver's garbage vertex never does.
+  const double tolerance = 1e-9 * scale;  // the one length tolerance, relative to the planes' distances from c
   const size_t nt = hull.triangles.size();
-  std::vector<glm::dvec3> facet_vertex(nt), facet_normal(nt);
+  std::vector<glm::dvec3> facet_vertex(nt);
+  std::vector<bool> valid(nt, false);
   double dual_size = 0.0;
   for (const auto& q : hull.points) dual_size = std::max(dual_size, glm::length(q));
   for (size_t t = 0; t < nt; ++t) {
     const auto& tri = hull.triangles[t];
-    const glm::dvec3 a = glm::cross(hull.points[tri[1]] - hull.points[tri[0]], hull.points[tri[2]] - hull.points[tri[0]]);
+    const glm::dvec3 e1 = hull.points[tri[1]] - hull.points[tri[0]], e2 = hull.points[tri[2]] - hull.points[tri[0]];
+    const glm::dvec3 a = glm::cross(e1, e2);
     const double h = glm::dot(a, hull.points[tri[0]]);
     const double len = glm::length(a);
-    if (!(h > 1e-12 * len * dual_size))
+    const double longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
+    const bool proper = len > 1e-6 * longest * longest;  // not a sliver: its plane is well defined
+    if (proper && !(h > 1e-12 * len * dual_size))
       throw InputError("half-space intersection: the planes do not bound a finite polytope (unbounded direction)");
-    facet_vertex[t] = c + a / h;
-    facet_normal[t] = a / len;  // len > 0: h > 0 above implies a != 0
+    if (!(h > 0)) continue;
+    facet_vertex[t] = c + a / h;  // h > 0 guards the division
+    bool inside = true;
+    for (size_t i = 0; i < k && inside; ++i) inside = glm::dot(io.normals[i], facet_vertex[t]) <= io.offsets[i] + tolerance;
+    valid[t] = inside;
   }
-  // Coplanar dual facets (several planes through one vertex) are one polytope vertex: merge
-  // edge-adjacent facets whose planes agree.
+  // Several planes through one vertex give several dual facets with the same vertex: merge
+  // facets whose vertices agree.
   std::vector<uint32_t> parent(nt);
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](uint32_t x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
-  std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_facet;
+  // Not only edge-adjacent ones: a sliver between two facets of one vertex separates them.
+  std::vector<uint32_t> order;
   for (size_t t = 0; t < nt; ++t)
-    for (int e = 0; e < 3; ++e) edge_facet[{hull.triangles[t][e], hull.triangles[t][(e + 1) % 3]}] = static_cast<uint32_t>(t);
-  constexpr double kCoplanar = 1e-10;  // relative to the dual hull's size
-  for (size_t t = 0; t < nt; ++t)
-    for (int e = 0; e < 3; ++e) {
-      const auto it = edge_facet.find({hull.triangles[t][(e + 1) % 3], hull.triangles[t][e]});
-      if (it == edge_facet.end()) continue;
-      const auto& other = hull.triangles[it->second];
-      double off = 0.0;
-      for (uint32_t v : other) off = std::max(off, std::fabs(glm::dot(facet_normal[t], hull.points[v] - hull.points[hull.triangles[t][0]])));
-      if (off <= kCoplanar * dual_size) parent[find(static_cast<uint32_t>(t))] = find(it->second);
-    }
+    if (valid[t]) order.push_back(static_cast<uint32_t>(t));
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return facet_vertex[x].x < facet_vertex[y].x; });
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size() && facet_vertex[order[j]].x - facet_vertex[order[i]].x <= tolerance; ++j)
+      if (glm::length(facet_vertex[order[i]] - facet_vertex[order[j]]) <= tolerance) parent[find(order[i])] = find(order[j]);
   std::map<uint32_t, uint32_t> vertex_of_root;
-  std::vector<uint32_t> facet_to_vertex(nt);
+  constexpr uint32_t kNoVertex = 0xffffffffu;
+  std::vector<uint32_t> facet_to_vertex(nt, kNoVertex);
   std::vector<glm::dvec3> sum;
   std::vector<int> count;
   for (size_t t = 0; t < nt; ++t) {
+    if (!valid[t]) continue;
     const auto [it, fresh] = vertex_of_root.emplace(find(static_cast<uint32_t>(t)), static_cast<uint32_t>(sum.size()));
     if (fresh) sum.emplace_back(0.0), count.push_back(0);
     facet_to_vertex[t] = it->second;
@@ -96,7 +104,7 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     uint32_t t = around.begin()->second;
     for (size_t steps = 0; steps < around.size(); ++steps) {
       const uint32_t v = facet_to_vertex[t];
-      if (ring.empty() || ring.back() != v) ring.push_back(v);
+      if (v != kNoVertex && (ring.empty() || ring.back() != v)) ring.push_back(v);
       // Facet (dv, a, b) is followed around dv by the facet whose edge leaves dv towards b.
       const auto& tri = hull.triangles[t];
       const int at = tri[0] == dv ? 0 : tri[1] == dv ? 1 : 2;
@@ -116,6 +124,30 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     has_face[face.plane] = true;
     io.faces.push_back(std::move(face));
   }
+  // A sliver's vertex can land on an edge between two true vertices: inside every plane, but no
+  // corner. Drop ring vertices where the ring does not turn, then the vertices no face uses.
+  for (auto& f : io.faces) {
+    std::vector<uint32_t> kept;
+    const size_t m = f.vertices.size();
+    for (size_t i = 0; i < m; ++i) {
+      const glm::dvec3 prev = io.vertices[f.vertices[(i + m - 1) % m]], cur = io.vertices[f.vertices[i]], next = io.vertices[f.vertices[(i + 1) % m]];
+      const glm::dvec3 a = cur - prev, b = next - cur;
+      if (glm::length(glm::cross(a, b)) > tolerance * (glm::length(a) + glm::length(b))) kept.push_back(f.vertices[i]);
+    }
+    f.vertices = std::move(kept);
+  }
+  io.faces.erase(std::remove_if(io.faces.begin(), io.faces.end(), [](const PolytopeFace& f) { return f.vertices.size() < 3; }), io.faces.end());
+  std::fill(has_face.begin(), has_face.end(), false);
+  std::vector<uint32_t> remap(io.vertices.size(), kNoVertex);
+  std::vector<glm::dvec3> used;
+  for (auto& f : io.faces) {
+    has_face[f.plane] = true;
+    for (auto& v : f.vertices) {
+      if (remap[v] == kNoVertex) remap[v] = static_cast<uint32_t>(used.size()), used.push_back(io.vertices[v]);
+      v = remap[v];
+    }
+  }
+  io.vertices = std::move(used);
   io.redundant_planes.clear();
   for (size_t i = 0; i < k; ++i)
     if (!has_face[i]) io.redundant_planes.push_back(static_cast<uint32_t>(i));

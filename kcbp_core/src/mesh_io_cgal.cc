@@ -33,6 +33,30 @@ std::string fmt(double v) {
   return buf;
 }
 
+// CGAL's reader stops at a coordinate it cannot read ("nan", "inf", garbage) without saying
+// where: scan the vertex lines once more to name the first bad vertex. Diagnostics only.
+void throw_first_bad_obj_vertex(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  size_t vertex = 0, number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
+    std::istringstream fields(line.substr(2));
+    std::string field;
+    for (int c = 0; c < 3; ++c) {
+      char* end = nullptr;
+      const bool got = static_cast<bool>(fields >> field);
+      const double v = got ? std::strtod(field.c_str(), &end) : 0.0;
+      if (!got || *end || !std::isfinite(v))
+        throw InputError(path + ": vertex " + std::to_string(vertex) + " (line " + std::to_string(number) +
+                         ") is not finite or not a number: '" + line + "'");
+    }
+    ++vertex;
+  }
+  throw InputError(path + ": not a valid .obj file (CGAL could not parse it: a face index out of range or a bad line)");
+}
+
 }  // namespace
 
 void check_finite(const std::vector<glm::dvec3>& points, const std::string& what) {
@@ -65,7 +89,10 @@ TriMesh read_mesh(const std::string& path) {
       // CGAL prints its own parse warnings to std::cerr; keep them, the error below names the file.
       ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
     }
-    if (!ok && points.empty()) throw InputError(path + ": not a valid ." + ext + " file (CGAL could not parse it)");
+    if (!ok) {
+      if (ext == "obj") throw_first_bad_obj_vertex(path);
+      throw InputError(path + ": not a valid ." + ext + " file (CGAL could not parse it: a bad number, a face index out of range, or a truncated file)");
+    }
     for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
     for (size_t f = 0; f < polygons.size(); ++f) {
       const auto& poly = polygons[f];

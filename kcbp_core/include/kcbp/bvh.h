@@ -51,16 +51,17 @@ class MeshBvh {
   std::vector<glm::vec3> node_vertices;   // support points of all nodes, see BvhNode::vert_first
   std::vector<uint32_t> leaf_triangles;   // triangle indices in leaf order
   double length_scale = 1.0;  // diagonal of the mesh's AABB; every tolerance is a multiple of it
+  double cull_slop = 0.0;     // kCullSlop * (length_scale + largest |coordinate|): float storage error bound
   BvhStats stats;
 
   int k() const { return static_cast<int>(normals.size()); }
   const float* node_offsets(uint32_t node) const { return &offsets[size_t(node) * normals.size()]; }
 };
 
-// Tolerances, all multiples of one length scale (the diagonal of the mesh's AABB).
-// Node culling only uses them to stay conservative: a looser cull costs time, never a miss,
-// because the triangle tests decide. 1e-5 of the scale covers float storage of node data
-// (relative error 6e-8 of coordinates that are at most a few scales from the origin).
+// Tolerances, all multiples of one length scale. Node culling only uses them to stay
+// conservative: a looser cull costs time, never a miss, because the triangle tests decide.
+// 1e-5 of (diagonal + largest |coordinate|) covers float storage of node data (relative error
+// 6e-8 of each coordinate) with two orders of magnitude to spare.
 constexpr double kCullSlop = 1e-5;
 
 }  // namespace kcbp

@@ -34,17 +34,27 @@ struct Contact {
   int32_t tri_b = -1;      // triangle of B involved, -1 for a primitive
 };
 
+// Where the one normal set shared by all of a mesh's nodes comes from.
+enum class NodeNormals {
+  kMeshKcbp,   // the mesh's own k-CBP normals (build_kcbp); falls back to kEqualArea for a flat mesh
+  kEqualArea,  // the equal-area partition of the sphere (no hull, fastest build)
+};
+
 struct MeshBvhOptions {
   int k = 26;       // planes per node volume (k-CBP), [4, 1024]
   int keep = -1;    // kept hull faces (thesis a); -1: default of BuildOptions
   int grid = 10;    // approximate-hull grid (thesis xi)
   int leaf = 4;     // triangles per leaf, [1, 64]
   const SupportSearch* search = nullptr;  // nullptr: the fast CPU search
+  // Added with the collision core (defaults keep older callers' behaviour well defined):
+  NodeNormals normals = NodeNormals::kMeshKcbp;
+  int refine_iterations = 0;  // volume-descent steps of build_kcbp for the mesh's normals (0: thesis method)
 };
 
 struct BvhStats {
   int nodes = 0, leaves = 0, depth = 0;
   double bytes_per_node = 0, build_ms = 0;
+  double mean_node_vertices = 0;  // support points per node (leaf: its triangles' vertices)
 };
 
 class MeshBvh;  // defined in bvh.h; immutable once built

@@ -1,0 +1,44 @@
+// Exact-as-double tests on triangles: triangle-triangle intersection with its segment (after
+// Moller, "A fast triangle-triangle intersection test", JGT 1997: plane-side rejection, then the
+// two triangles' intervals on the planes' common line), closest points between triangles, a
+// point, a segment, and rays.
+//
+// Zero-area triangles (normal exactly zero) never intersect anything: they bound no area and
+// their plane is undefined. Every function is pure and thread-safe.
+#pragma once
+#include <glm/vec3.hpp>
+
+namespace kcbp {
+
+struct Tri {
+  glm::dvec3 v[3];
+};
+
+struct TriTriOutput {
+  glm::dvec3 p{0.0}, q{0.0};  // the intersection segment (same frame as the input), p == q for a point
+  bool coplanar = false;       // coplanar overlap: p, q span part of the overlap only
+};
+
+// True when the closed triangles share a point. Plane-side signs are exact double products;
+// a vertex exactly on the other plane counts as touching.
+bool tri_tri_intersect(const Tri& a, const Tri& b, TriTriOutput* out = nullptr);
+
+// Closest point on triangle t to p (Ericson, Real-Time Collision Detection, 5.1.5).
+glm::dvec3 closest_on_triangle(const glm::dvec3& p, const Tri& t);
+
+// Closest points between segments p0p1 and q0q1 (Ericson 5.1.9); returns squared distance.
+double closest_segment_segment(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
+                               const glm::dvec3& q1, glm::dvec3& out_p, glm::dvec3& out_q);
+
+// Closest points between segment s0s1 and triangle t; returns squared distance (0 when they cross).
+double closest_segment_triangle(const glm::dvec3& s0, const glm::dvec3& s1, const Tri& t, glm::dvec3& out_s,
+                                glm::dvec3& out_t);
+
+// Closest points between two triangles that do not intersect; returns squared distance.
+double closest_tri_tri(const Tri& a, const Tri& b, glm::dvec3& out_a, glm::dvec3& out_b);
+
+// Ray o + t d, t in [0, t_max], against a triangle (Moller-Trumbore, both sides). Returns the
+// hit's t or a negative number when there is none.
+double ray_triangle(const glm::dvec3& o, const glm::dvec3& d, double t_max, const Tri& t);
+
+}  // namespace kcbp

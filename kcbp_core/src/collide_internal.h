@@ -1,0 +1,57 @@
+// Shared by the collision sources; not installed. Every query runs in A's frame: B's points map
+// there by x_A = rotation * x_B + translation.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "kcbp/bvh.h"
+#include "kcbp/contacts.h"
+#include "kcbp/triangle_tests.h"
+
+namespace kcbp::detail {
+
+struct RelativePose {
+  glm::dmat3 rotation{1.0};  // B's frame to A's
+  glm::dvec3 translation{0.0};
+  glm::dvec3 apply(const glm::dvec3& x) const { return rotation * x + translation; }
+  glm::dvec3 apply_inverse(const glm::dvec3& x) const { return glm::transpose(rotation) * (x - translation); }
+};
+
+// Throws InputError (naming `what`) when a pose is not finite; returns B relative to A.
+RelativePose relative_pose(const Pose& a, const Pose& b, const char* what);
+
+inline Tri triangle(const MeshBvh& m, uint32_t t) {
+  const auto& i = m.triangles[t];
+  return {{m.vertices[i[0]], m.vertices[i[1]], m.vertices[i[2]]}};
+}
+inline Tri triangle(const MeshBvh& m, uint32_t t, const RelativePose& f) {
+  const auto& i = m.triangles[t];
+  return {{f.apply(m.vertices[i[0]]), f.apply(m.vertices[i[1]]), f.apply(m.vertices[i[2]])}};
+}
+
+struct IntersectPair {
+  uint32_t ta, tb;
+  glm::dvec3 p, q;  // A frame: the triangles' intersection segment
+};
+struct NearPair {
+  uint32_t ta, tb;
+  glm::dvec3 pa, pb;  // A frame: closest points
+  double dist;
+};
+
+// First hit of the ray o + t d (mesh frame, d unit), 0 <= t <= t_max, with the mesh's surface;
+// negative when none. out_triangle gets the triangle hit.
+double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, double t_max, int32_t* out_triangle = nullptr);
+
+// Contact candidates (A frame) from the intersecting pairs of a mesh-mesh query.
+void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
+                            const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out);
+
+// Writes the reduced contacts of `candidates` (A frame) into result in the world frame.
+void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
+                     double spacing, CollideResult& result);
+
+}  // namespace kcbp::detail

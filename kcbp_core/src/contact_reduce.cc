@@ -1,0 +1,61 @@
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <glm/geometric.hpp>
+
+#include "kcbp/contacts.h"
+
+namespace kcbp {
+
+void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contacts, double spacing,
+                     std::vector<Contact>& out) {
+  out.clear();
+  if (cands.empty() || max_contacts < 1) return;
+  // Deepest first; ties by position so the choice does not depend on traversal order.
+  std::vector<uint32_t> order(cands.size());
+  std::iota(order.begin(), order.end(), 0u);
+  auto deeper = [&](uint32_t i, uint32_t j) {
+    const Contact &a = cands[i].contact, &b = cands[j].contact;
+    if (a.dist != b.dist) return a.dist < b.dist;
+    if (a.pos.x != b.pos.x) return a.pos.x < b.pos.x;
+    if (a.pos.y != b.pos.y) return a.pos.y < b.pos.y;
+    return a.pos.z < b.pos.z;
+  };
+  std::sort(order.begin(), order.end(), deeper);
+  std::vector<uint32_t> kept;
+  std::vector<char> used(cands.size(), 0);
+  // 1. The deepest of each patch, deepest patches first.
+  std::vector<int> patches_seen;
+  for (uint32_t i : order) {
+    if (static_cast<int>(kept.size()) >= max_contacts) break;
+    const int p = cands[i].patch;
+    if (std::find(patches_seen.begin(), patches_seen.end(), p) != patches_seen.end()) continue;
+    patches_seen.push_back(p);
+    kept.push_back(i), used[i] = 1;
+  }
+  // 2. Spread: the candidate farthest from everything kept (ties to the deeper one, which comes
+  //    first in `order`), until the cap or until only near-duplicates remain.
+  std::vector<double> min_d2(cands.size(), INFINITY);
+  auto update = [&](uint32_t k) {
+    for (uint32_t i = 0; i < cands.size(); ++i) {
+      const glm::dvec3 d = cands[i].contact.pos - cands[k].contact.pos;
+      min_d2[i] = std::min(min_d2[i], glm::dot(d, d));
+    }
+  };
+  for (uint32_t k : kept) update(k);
+  const double spacing2 = spacing * spacing;
+  while (static_cast<int>(kept.size()) < max_contacts) {
+    double best = spacing2;
+    int pick = -1;
+    for (uint32_t i : order)
+      if (!used[i] && min_d2[i] > best) best = min_d2[i], pick = static_cast<int>(i);
+    if (pick < 0) break;
+    kept.push_back(pick), used[pick] = 1;
+    update(pick);
+  }
+  std::sort(kept.begin(), kept.end(), deeper);
+  for (uint32_t i : kept) out.push_back(cands[i].contact);
+}
+
+}  // namespace kcbp

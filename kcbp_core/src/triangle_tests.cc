@@ -1,0 +1,215 @@
+#include "kcbp/triangle_tests.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace kcbp {
+namespace {
+
+using glm::cross;
+using glm::dot;
+using glm::dvec3;
+
+inline bool is_zero(const dvec3& v) { return v.x == 0 && v.y == 0 && v.z == 0; }
+
+// The points where triangle t meets the plane with signed vertex distances d (not all zero, not
+// all of one strict sign): vertices on the plane and strict sign changes along edges. 1 or 2 points.
+int plane_section(const Tri& t, const double d[3], dvec3 out[3]) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    if (d[i] == 0) out[n++] = t.v[i];
+    if ((d[i] < 0 && d[j] > 0) || (d[i] > 0 && d[j] < 0)) {
+      const double s = d[i] / (d[i] - d[j]);  // d[i] - d[j] != 0: strict opposite signs
+      out[n++] = t.v[i] + (t.v[j] - t.v[i]) * s;
+    }
+  }
+  return n;  // <= 2 when not coplanar: at most two edges cross a plane or one edge plus one vertex
+}
+
+// 2-D helpers for the coplanar case, in the coordinate plane that drops axis `drop`.
+struct P2 { double x, y; };
+P2 proj(const dvec3& p, int drop) { return drop == 0 ? P2{p.y, p.z} : drop == 1 ? P2{p.x, p.z} : P2{p.x, p.y}; }
+double orient(P2 a, P2 b, P2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+bool seg_seg_2d(P2 a, P2 b, P2 c, P2 d) {
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return true;
+  auto on = [](P2 p, P2 q, P2 r) {  // r on segment pq, given collinear
+    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
+  };
+  return (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) || (o4 == 0 && on(c, d, b));
+}
+bool point_in_tri_2d(P2 p, P2 a, P2 b, P2 c) {
+  const double o1 = orient(a, b, p), o2 = orient(b, c, p), o3 = orient(c, a, p);
+  return (o1 >= 0 && o2 >= 0 && o3 >= 0) || (o1 <= 0 && o2 <= 0 && o3 <= 0);
+}
+
+bool coplanar_overlap(const Tri& a, const Tri& b, const dvec3& n, TriTriOutput* out) {
+  const dvec3 an(std::abs(n.x), std::abs(n.y), std::abs(n.z));
+  const int drop = an.x >= an.y && an.x >= an.z ? 0 : an.y >= an.z ? 1 : 2;
+  P2 pa[3], pb[3];
+  for (int i = 0; i < 3; ++i) pa[i] = proj(a.v[i], drop), pb[i] = proj(b.v[i], drop);
+  bool hit = false;
+  dvec3 where = a.v[0];
+  for (int i = 0; i < 3 && !hit; ++i)
+    for (int j = 0; j < 3 && !hit; ++j)
+      if (seg_seg_2d(pa[i], pa[(i + 1) % 3], pb[j], pb[(j + 1) % 3])) hit = true, where = (a.v[i] + a.v[(i + 1) % 3]) * 0.5;
+  if (!hit && point_in_tri_2d(pa[0], pb[0], pb[1], pb[2])) hit = true, where = a.v[0];
+  if (!hit && point_in_tri_2d(pb[0], pa[0], pa[1], pa[2])) hit = true, where = b.v[0];
+  if (hit && out) out->p = out->q = where, out->coplanar = true;
+  return hit;
+}
+
+}  // namespace
+
+bool tri_tri_intersect(const Tri& a, const Tri& b, TriTriOutput* out) {
+  const dvec3 nb = cross(b.v[1] - b.v[0], b.v[2] - b.v[0]);
+  if (is_zero(nb)) return false;
+  double da[3];
+  for (int i = 0; i < 3; ++i) da[i] = dot(nb, a.v[i] - b.v[0]);
+  if ((da[0] > 0 && da[1] > 0 && da[2] > 0) || (da[0] < 0 && da[1] < 0 && da[2] < 0)) return false;
+  const dvec3 na = cross(a.v[1] - a.v[0], a.v[2] - a.v[0]);
+  if (is_zero(na)) return false;
+  double db[3];
+  for (int i = 0; i < 3; ++i) db[i] = dot(na, b.v[i] - a.v[0]);
+  if ((db[0] > 0 && db[1] > 0 && db[2] > 0) || (db[0] < 0 && db[1] < 0 && db[2] < 0)) return false;
+  if (da[0] == 0 && da[1] == 0 && da[2] == 0) return coplanar_overlap(a, b, na, out);
+  if (db[0] == 0 && db[1] == 0 && db[2] == 0) return coplanar_overlap(a, b, na, out);
+  // Each triangle crosses the other's plane in a segment on the planes' common line L (direction
+  // D); the triangles meet iff the two segments overlap on L.
+  dvec3 sa[3], sb[3];
+  const int ma = plane_section(a, da, sa), mb = plane_section(b, db, sb);
+  if (ma == 0 || mb == 0) return false;  // cannot happen for mixed signs; kept for safety
+  if (ma == 1) sa[1] = sa[0];
+  if (mb == 1) sb[1] = sb[0];
+  const dvec3 D = cross(na, nb);
+  double ta0 = dot(D, sa[0]), ta1 = dot(D, sa[1]), tb0 = dot(D, sb[0]), tb1 = dot(D, sb[1]);
+  if (ta0 > ta1) std::swap(ta0, ta1), std::swap(sa[0], sa[1]);
+  if (tb0 > tb1) std::swap(tb0, tb1), std::swap(sb[0], sb[1]);
+  if (ta1 < tb0 || tb1 < ta0) return false;
+  if (out) {
+    out->p = ta0 >= tb0 ? sa[0] : sb[0];
+    out->q = ta1 <= tb1 ? sa[1] : sb[1];
+    out->coplanar = false;
+  }
+  return true;
+}
+
+dvec3 closest_on_triangle(const dvec3& p, const Tri& t) {
+  const dvec3 &a = t.v[0], &b = t.v[1], &c = t.v[2];
+  const dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const dvec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double den = d1 - d3;  // > 0 here unless ab is zero, then a == b and a is as good
+    return den > 0 ? a + ab * (d1 / den) : a;
+  }
+  const dvec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double den = d2 - d6;  // > 0 unless ac is zero
+    return den > 0 ? a + ac * (d2 / den) : a;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double den = (d4 - d3) + (d5 - d6);  // > 0 unless bc is zero
+    return den > 0 ? b + (c - b) * ((d4 - d3) / den) : b;
+  }
+  const double sum = va + vb + vc;  // twice the squared area times... > 0 for a proper triangle
+  if (!(sum > 0)) return a;         // degenerate triangle: every region test above failed
+  return a + ab * (vb / sum) + ac * (vc / sum);
+}
+
+double closest_segment_segment(const dvec3& p0, const dvec3& p1, const dvec3& q0, const dvec3& q1, dvec3& out_p,
+                               dvec3& out_q) {
+  const dvec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
+  double s = 0, t = 0;
+  if (a <= 0 && e <= 0) {
+    s = t = 0;
+  } else if (a <= 0) {
+    t = std::clamp(f / e, 0.0, 1.0);  // e > 0 in this branch
+  } else {
+    const double c = dot(d1, r);
+    if (e <= 0) {
+      s = std::clamp(-c / a, 0.0, 1.0);  // a > 0
+    } else {
+      const double b = dot(d1, d2), denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;  // denom 0: parallel, any s
+      t = (b * s + f) / e;  // e > 0
+      if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
+      else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
+    }
+  }
+  out_p = p0 + d1 * s;
+  out_q = q0 + d2 * t;
+  const dvec3 d = out_p - out_q;
+  return dot(d, d);
+}
+
+double ray_triangle(const dvec3& o, const dvec3& d, double t_max, const Tri& tri) {
+  const dvec3 e1 = tri.v[1] - tri.v[0], e2 = tri.v[2] - tri.v[0];
+  const dvec3 pv = cross(d, e2);
+  const double det = dot(e1, pv);
+  if (det == 0) return -1;  // ray parallel to the plane (or degenerate triangle)
+  const double inv = 1.0 / det;  // det != 0
+  const dvec3 tv = o - tri.v[0];
+  const double u = dot(tv, pv) * inv;
+  if (u < 0 || u > 1) return -1;
+  const dvec3 qv = cross(tv, e1);
+  const double v = dot(d, qv) * inv;
+  if (v < 0 || u + v > 1) return -1;
+  const double t = dot(e2, qv) * inv;
+  return t >= 0 && t <= t_max ? t : -1;
+}
+
+double closest_segment_triangle(const dvec3& s0, const dvec3& s1, const Tri& t, dvec3& out_s, dvec3& out_t) {
+  const double hit = ray_triangle(s0, s1 - s0, 1.0, t);
+  if (hit >= 0) {
+    out_s = out_t = s0 + (s1 - s0) * hit;
+    return 0;
+  }
+  double best = INFINITY;
+  auto consider = [&](const dvec3& a, const dvec3& b) {
+    const dvec3 d = a - b;
+    const double d2 = dot(d, d);
+    if (d2 < best) best = d2, out_s = a, out_t = b;
+  };
+  consider(s0, closest_on_triangle(s0, t));
+  consider(s1, closest_on_triangle(s1, t));
+  for (int i = 0; i < 3; ++i) {
+    dvec3 p, q;
+    closest_segment_segment(s0, s1, t.v[i], t.v[(i + 1) % 3], p, q);
+    consider(p, q);
+  }
+  return best;
+}
+
+double closest_tri_tri(const Tri& a, const Tri& b, dvec3& out_a, dvec3& out_b) {
+  double best = INFINITY;
+  auto consider = [&](const dvec3& p, const dvec3& q) {
+    const dvec3 d = p - q;
+    const double d2 = dot(d, d);
+    if (d2 < best) best = d2, out_a = p, out_b = q;
+  };
+  for (int i = 0; i < 3; ++i) {
+    consider(a.v[i], closest_on_triangle(a.v[i], b));
+    consider(closest_on_triangle(b.v[i], a), b.v[i]);
+    for (int j = 0; j < 3; ++j) {
+      dvec3 p, q;
+      closest_segment_segment(a.v[i], a.v[(i + 1) % 3], b.v[j], b.v[(j + 1) % 3], p, q);
+      consider(p, q);
+    }
+  }
+  return best;
+}
+
+}  // namespace kcbp

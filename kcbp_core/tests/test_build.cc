@@ -1,0 +1,140 @@
+#include "kcbp/build.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include "kcbp/error.h"
+#include "kcbp/hull.h"
+#include "kcbp/mesh_io.h"
+#include "test_support.h"
+
+namespace kcbp {
+namespace {
+
+// The properties every k-CBP must have, checked against the input and its exact hull.
+void expect_bounds(const std::vector<glm::dvec3>& pts, const Polytope& p, double hull_volume, const std::string& what) {
+  double scale = 0;
+  for (const auto& q : pts) scale = std::max(scale, glm::length(q));
+  for (size_t j = 0; j < p.normals.size(); ++j) {
+    // Every plane touches its support point exactly (same rounding as the search).
+    const glm::dvec3 s = pts[p.support_index[j]];
+    EXPECT_EQ((p.normals[j].x * s.x + p.normals[j].y * s.y) + p.normals[j].z * s.z, p.offsets[j]) << what;
+  }
+  for (const auto& q : pts)
+    for (size_t j = 0; j < p.normals.size(); ++j)
+      ASSERT_LE((p.normals[j].x * q.x + p.normals[j].y * q.y) + p.normals[j].z * q.z, p.offsets[j]) << what << ": a point is outside";
+  EXPECT_GE(p.volume, hull_volume * (1 - 1e-9)) << what;
+}
+
+TEST(Build, SixCbpOfACubeIsTheCube) {
+  const auto pts = test::cube_corners(0.5);
+  BuildOptions o;
+  o.k = 6;
+  const BuildResult b = build_kcbp(pts, o);
+  EXPECT_NEAR(b.polytope.volume, 1.0, 1e-12);
+  EXPECT_EQ(b.polytope.vertices.size(), 8u);
+  EXPECT_EQ(b.polytope.faces.size(), 6u);
+}
+
+TEST(Build, KcbpOfRandomCloudsBoundsAndBeatsTheKdop) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const auto pts = test::random_cloud(20000, seed);
+    const double hull = exact_hull(pts).volume;
+    BuildOptions o;
+    o.k = 26;
+    const BuildResult b = build_kcbp(pts, o);
+    expect_bounds(pts, b.polytope, hull, "cloud");
+    EXPECT_LT(b.polytope.volume, build_kdop(pts, 26).polytope.volume);
+  }
+}
+
+TEST(Build, EveryShippedMeshIsBoundedTightly) {
+  const auto meshes = test::shipped_meshes();
+  ASSERT_GE(meshes.size(), 3u) << "models/meshes should hold the shipped meshes";
+  double sum_tau = 0, sum_dop = 0;
+  int counted = 0;
+  for (const auto& path : meshes) {
+    const TriMesh m = read_mesh(path);
+    if (!spans_volume(m.vertices)) continue;
+    const double hull = exact_hull(m.vertices).volume;
+    BuildOptions o;
+    const BuildResult b = build_kcbp(m.vertices, o, path);
+    expect_bounds(m.vertices, b.polytope, hull, path);
+    // The fast search inside build gives what the reference gives.
+    const auto ref = make_cpu_reference_search();
+    const BuildResult r = build_from_normals(m.vertices, b.polytope.normals, ref.get(), path);
+    EXPECT_EQ(r.polytope.support_index, b.polytope.support_index) << path;
+    EXPECT_EQ(r.polytope.offsets, b.polytope.offsets) << path;
+    sum_tau += hull / b.polytope.volume;
+    sum_dop += hull / build_kdop(m.vertices, 26).polytope.volume;
+    ++counted;
+  }
+  ASSERT_GE(counted, 3);
+  EXPECT_GT(sum_tau / counted, 0.9) << "mean tightness at k = 26";
+  EXPECT_GT(sum_tau, 1.05 * sum_dop) << "the k-CBP should be tighter than the 26-DOP";
+}
+
+TEST(Build, RefinementDoesNotLoosen) {
+  const auto pts = test::random_cloud(30000, 8);
+  BuildOptions thesis, refined;
+  thesis.refine_iterations = 0;
+  EXPECT_LE(build_kcbp(pts, refined).polytope.volume, build_kcbp(pts, thesis).polytope.volume * (1 + 1e-3));
+}
+
+TEST(Build, BadOptionsNameTheOptionAndValue) {
+  const auto pts = test::random_cloud(100, 1);
+  auto message = [&](BuildOptions o) {
+    try {
+      build_kcbp(pts, o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  BuildOptions o;
+  o.k = 3;
+  EXPECT_NE(message(o).find("k must be an integer in [4, 1024], got 3"), std::string::npos);
+  o.k = 100000;
+  EXPECT_NE(message(o).find("got 100000"), std::string::npos);
+  o = {};
+  o.keep = 27;
+  EXPECT_NE(message(o).find("keep"), std::string::npos);
+  o = {};
+  o.grid = 0;
+  EXPECT_NE(message(o).find("grid"), std::string::npos);
+}
+
+TEST(Build, PointSetsWithoutVolumeOrWithNaNAreRejected) {
+  auto message = [](const std::vector<glm::dvec3>& pts) {
+    try {
+      build_kcbp(pts, {}, "input.xyz");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({}).find("input.xyz: no points"), std::string::npos);
+  EXPECT_NE(message({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}).find("no volume"), std::string::npos);
+  std::vector<glm::dvec3> flat, line, same(50, glm::dvec3(1, 2, 3));
+  for (int i = 0; i < 50; ++i) flat.emplace_back(i % 7, i / 7, 0), line.emplace_back(i, 2 * i, 3 * i);
+  EXPECT_NE(message(flat).find("no volume"), std::string::npos);
+  EXPECT_NE(message(line).find("no volume"), std::string::npos);
+  EXPECT_NE(message(same).find("no volume"), std::string::npos);
+  auto nan = test::random_cloud(10, 1);
+  nan[7].y = NAN;
+  EXPECT_NE(message(nan).find("vertex 7 is not finite"), std::string::npos);
+  nan[7].y = INFINITY;
+  EXPECT_NE(message(nan).find("vertex 7"), std::string::npos);
+}
+
+TEST(Build, HugeAndTinyCoordinatesWork) {
+  for (double s : {1e-30, 1e30}) {
+    auto pts = test::random_cloud(2000, 12, s);
+    const BuildResult b = build_kcbp(pts, {});
+    expect_bounds(pts, b.polytope, exact_hull(pts).volume, "scaled cloud");
+  }
+}
+
+}  // namespace
+}  // namespace kcbp
