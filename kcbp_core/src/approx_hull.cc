@@ -61,46 +61,54 @@ void principal_axes(const std::vector<glm::dvec3>& points, glm::dmat3& out_axes,
 ApproxHull approximate_hull(const std::vector<glm::dvec3>& points, int grid) {
   if (grid < 1) throw InputError("approximate hull: grid must be at least 1, got " + std::to_string(grid));
   ApproxHull out;
-  glm::dvec3 centroid;
-  principal_axes(points, out.axes, centroid);
-  const glm::dvec3 u = out.axes[0], v = out.axes[1], w = out.axes[2];
-
-  double lo[3], hi[3];
-  for (int i = 0; i < 3; ++i) lo[i] = std::numeric_limits<double>::infinity(), hi[i] = -lo[i];
-  uint32_t lo_i[3] = {0, 0, 0}, hi_i[3] = {0, 0, 0};
   const size_t n = points.size();
-  std::vector<glm::dvec3> local(n);
-  for (size_t i = 0; i < n; ++i) {
-    const glm::dvec3 d = points[i] - centroid;
-    local[i] = glm::dvec3(glm::dot(d, u), glm::dot(d, v), glm::dot(d, w));
-    for (int a = 0; a < 3; ++a) {
-      if (local[i][a] < lo[a]) lo[a] = local[i][a], lo_i[a] = static_cast<uint32_t>(i);
-      if (local[i][a] > hi[a]) hi[a] = local[i][a], hi_i[a] = static_cast<uint32_t>(i);
-    }
+  // Axes and grid bounds only need to be roughly right (points past the bounds are clamped into
+  // the border cells, and every chosen point is still an input point), so they come from a
+  // subsample of at most ~16k points: one full pass over the input remains.
+  const size_t stride = std::max<size_t>(1, n / 16384);
+  std::vector<glm::dvec3> sample;
+  sample.reserve(n / stride + 1);
+  for (size_t i = 0; i < n; i += stride) sample.push_back(points[i]);
+  glm::dvec3 centroid;
+  principal_axes(sample, out.axes, centroid);
+  const glm::dvec3 u = out.axes[0], v = out.axes[1], w = out.axes[2];
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  for (const auto& p : sample) {
+    const double a = glm::dot(p - centroid, u), b = glm::dot(p - centroid, v);
+    lo[0] = std::min(lo[0], a), hi[0] = std::max(hi[0], a), lo[1] = std::min(lo[1], b), hi[1] = std::max(hi[1], b);
   }
   // Cells over (u, v): the extreme w per cell, plus the extreme u of every v-row and the extreme
   // v of every u-column (the thesis's two extra rows and columns), plus the axis extremes.
   constexpr uint32_t kNone = 0xffffffffu;
   const size_t cells = static_cast<size_t>(grid) * grid;
-  std::vector<uint32_t> wmin(cells, kNone), wmax(cells, kNone), umin(grid, kNone), umax(grid, kNone),
-      vmin(grid, kNone), vmax(grid, kNone);
+  struct Slot {
+    double value;
+    uint32_t index = kNone;
+  };
+  std::vector<Slot> wmin(cells, {INFINITY}), wmax(cells, {-INFINITY}), umin(grid, {INFINITY}), umax(grid, {-INFINITY}),
+      vmin(grid, {INFINITY}), vmax(grid, {-INFINITY}), wlow(1, {INFINITY}), whigh(1, {-INFINITY});
   const double su = hi[0] > lo[0] ? grid / (hi[0] - lo[0]) : 0.0;  // zero extent: every point in cell 0
   const double sv = hi[1] > lo[1] ? grid / (hi[1] - lo[1]) : 0.0;
-  auto cell = [grid](double x, double lo_x, double s) { return std::min(grid - 1, std::max(0, static_cast<int>((x - lo_x) * s))); };
-  auto take_min = [&](uint32_t& slot, size_t i, int axis) { if (slot == kNone || local[i][axis] < local[slot][axis]) slot = static_cast<uint32_t>(i); };
-  auto take_max = [&](uint32_t& slot, size_t i, int axis) { if (slot == kNone || local[i][axis] > local[slot][axis]) slot = static_cast<uint32_t>(i); };
+  auto cell = [grid](double x, double lo_x, double s) {
+    const double c = (x - lo_x) * s;
+    return c <= 0 ? 0 : c >= grid - 1 ? grid - 1 : static_cast<int>(c);
+  };
+  auto take_min = [](Slot& s, double x, size_t i) { if (x < s.value) s.value = x, s.index = static_cast<uint32_t>(i); };
+  auto take_max = [](Slot& s, double x, size_t i) { if (x > s.value) s.value = x, s.index = static_cast<uint32_t>(i); };
   for (size_t i = 0; i < n; ++i) {
-    const int cu = cell(local[i].x, lo[0], su), cv = cell(local[i].y, lo[1], sv);
-    const size_t c = static_cast<size_t>(cu) * grid + cv;
-    take_min(wmin[c], i, 2), take_max(wmax[c], i, 2);
-    take_min(umin[cv], i, 0), take_max(umax[cv], i, 0);
-    take_min(vmin[cu], i, 1), take_max(vmax[cu], i, 1);
+    const glm::dvec3 d = points[i] - centroid;
+    const double a = glm::dot(d, u), b = glm::dot(d, v), c = glm::dot(d, w);
+    const int cu = cell(a, lo[0], su), cv = cell(b, lo[1], sv);
+    const size_t k = static_cast<size_t>(cu) * grid + cv;
+    take_min(wmin[k], c, i), take_max(wmax[k], c, i);
+    take_min(umin[cv], a, i), take_max(umax[cv], a, i);
+    take_min(vmin[cu], b, i), take_max(vmax[cu], b, i);
+    take_min(wlow[0], c, i), take_max(whigh[0], c, i);
   }
   std::vector<uint32_t> chosen;
-  for (auto* list : {&wmin, &wmax, &umin, &umax, &vmin, &vmax})
-    for (uint32_t i : *list)
-      if (i != kNone) chosen.push_back(i);
-  for (int a = 0; a < 3; ++a) chosen.push_back(lo_i[a]), chosen.push_back(hi_i[a]);
+  for (auto* list : {&wmin, &wmax, &umin, &umax, &vmin, &vmax, &wlow, &whigh})
+    for (const Slot& s : *list)
+      if (s.index != kNone) chosen.push_back(s.index);
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
   out.extreme_points = chosen;

@@ -72,15 +72,24 @@ struct Primitive {
                          // cylinder (r, half-height along z), box (half-sizes)
 };
 
+// How BVH node pairs are culled; each level runs the ones before it first. For benchmarks.
+enum class NodeTest {
+  kSphere,  // bounding spheres only
+  kSlabs,   // + each node's bounding sphere against the other node's k slabs
+  kGjk,     // + GJK between the two k-CBPs (the default)
+};
+
 struct CollideOptions {
   double margin = 0.0;    // report pairs closer than this; contacts have dist <= margin
   int max_contacts = 4;   // at most this many contacts after reduction (MuJoCo's cap), >= 1
   bool want_pairs = false;      // also list the intersecting triangle pairs (slower)
-  bool boolean_only = false;    // stop at the first intersecting triangle pair
+  bool boolean_only = false;    // stop at the first intersecting triangle pair (no contacts)
+  NodeTest node_test = NodeTest::kGjk;  // added with the collision core
 };
 
 struct QueryStats {
   int node_tests = 0, triangle_tests = 0;
+  int gjk_calls = 0;  // node tests that reached GJK
 };
 
 struct CollideResult {

@@ -1,0 +1,217 @@
+// Penetration contacts between two meshes, from their intersecting triangle pairs.
+//
+// The intersection curves split into patches (pairs joined when they share a triangle: a curve
+// steps from pair to pair through a shared triangle). Per patch:
+//   normal  the curve-length-weighted mean of n_A - n_B (outward face normals; A to B);
+//   region  the vertices of B inside A: seeds are the vertices of B's cut triangles on A's inner
+//           side of the cut, then a flood over B's (welded) vertex adjacency that stops at cut
+//           triangles, since an edge can only cross A's surface inside a cut triangle; and the
+//           same for A's vertices inside B;
+//   depth   per inside vertex, a ray along the patch normal to the other surface (the exit):
+//           contact at the middle of that chord, distance minus its length.
+// Vertex depths grow from zero as a vertex enters, so contacts change continuously with pose. A
+// patch with no vertex inside (shallow crossing of large triangles) gives touching contacts at
+// the curve's segment midpoints.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_set>
+
+#include <glm/geometric.hpp>
+
+#include "collide_internal.h"
+
+namespace kcbp::detail {
+namespace {
+
+constexpr size_t kMaxFlood = 4096;      // inside vertices explored per side and patch
+constexpr size_t kRaysPerSide = 24;     // rays cast per side and patch (deepest half, spread half)
+
+uint32_t find(std::vector<uint32_t>& p, uint32_t i) {
+  while (p[i] != i) p[i] = p[p[i]], i = p[i];
+  return i;
+}
+
+struct Side {
+  const MeshBvh* mesh;
+  bool is_b;  // B's points need the relative pose to reach A's frame
+};
+
+// Sorted unique welded vertices of the cut triangles of one mesh.
+std::vector<uint32_t> cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs, bool b_side) {
+  std::vector<uint32_t> v;
+  v.reserve(pairs.size() * 3);
+  for (const auto& p : pairs)
+    for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) v.push_back(m.weld[x]);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+// Vertices (welded, with A-frame positions) of `m` inside the other mesh near this patch.
+void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const MeshBvh& other,
+                     const std::vector<IntersectPair>& pairs, const std::vector<uint32_t>& patch,
+                     const std::vector<uint32_t>& cut, std::vector<std::pair<uint32_t, glm::dvec3>>& out) {
+  auto pos = [&](uint32_t v) { return b_side ? f.apply(m.vertices[v]) : m.vertices[v]; };
+  // Votes of each seed: inside when on the inner side of every cut through its triangles.
+  std::vector<std::pair<uint32_t, int>> votes;
+  for (uint32_t pi : patch) {
+    const IntersectPair& p = pairs[pi];
+    const glm::dvec3 n_other = b_side ? other.triangle_normals[p.ta] : f.rotation * other.triangle_normals[p.tb];
+    for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) {
+      const uint32_t w = m.weld[x];
+      const double s = glm::dot(n_other, pos(w) - p.p);
+      votes.push_back({w, s < 0 ? 1 : 0});
+    }
+  }
+  std::sort(votes.begin(), votes.end());
+  std::unordered_set<uint32_t> seen;
+  std::vector<uint32_t> queue;
+  for (size_t i = 0; i < votes.size();) {
+    size_t j = i;
+    bool all_in = true;
+    for (; j < votes.size() && votes[j].first == votes[i].first; ++j) all_in &= votes[j].second == 1;
+    if (all_in) queue.push_back(votes[i].first), seen.insert(votes[i].first);
+    i = j;
+  }
+  for (size_t qi = 0; qi < queue.size() && queue.size() < kMaxFlood; ++qi) {
+    const uint32_t v = queue[qi];
+    for (uint32_t e = m.adj_begin[v]; e < m.adj_begin[v + 1]; ++e) {
+      const uint32_t w = m.adj[e];
+      if (seen.count(w) || std::binary_search(cut.begin(), cut.end(), w)) continue;  // cut vertices: seeds decide
+      seen.insert(w);
+      queue.push_back(w);
+    }
+  }
+  for (uint32_t v : queue) out.push_back({v, pos(v)});
+}
+
+// Picks at most kRaysPerSide of the inside vertices: the deepest by the cheap estimate `key`
+// (larger is deeper), then the farthest from those picked.
+void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<double>& key) {
+  if (in.size() <= kRaysPerSide) return;
+  std::vector<uint32_t> order(in.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t i, uint32_t j) { return key[i] > key[j] || (key[i] == key[j] && i < j); });
+  std::vector<uint32_t> kept(order.begin(), order.begin() + kRaysPerSide / 2);
+  std::vector<double> d2(in.size(), INFINITY);
+  auto update = [&](uint32_t k) {
+    for (size_t i = 0; i < in.size(); ++i) {
+      const glm::dvec3 d = in[i].second - in[k].second;
+      d2[i] = std::min(d2[i], glm::dot(d, d));
+    }
+  };
+  for (uint32_t k : kept) update(k);
+  while (kept.size() < kRaysPerSide) {
+    uint32_t best = 0;
+    for (uint32_t i = 1; i < in.size(); ++i)
+      if (d2[i] > d2[best]) best = i;
+    if (d2[best] == 0) break;
+    kept.push_back(best);
+    update(best);
+  }
+  std::vector<std::pair<uint32_t, glm::dvec3>> out;
+  for (uint32_t k : kept) out.push_back(in[k]);
+  in.swap(out);
+}
+
+}  // namespace
+
+void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
+                            const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out) {
+  const uint32_t np = static_cast<uint32_t>(pairs.size());
+  if (np == 0) return;
+  // Patches: union pairs sharing a triangle of A or of B.
+  std::vector<uint32_t> parent(np);
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::vector<uint32_t> idx(np);
+  for (int side = 0; side < 2; ++side) {
+    std::iota(idx.begin(), idx.end(), 0u);
+    auto tri = [&](uint32_t i) { return side == 0 ? pairs[i].ta : pairs[i].tb; };
+    std::sort(idx.begin(), idx.end(), [&](uint32_t i, uint32_t j) { return tri(i) < tri(j); });
+    for (uint32_t i = 1; i < np; ++i)
+      if (tri(idx[i]) == tri(idx[i - 1])) parent[find(parent, idx[i])] = find(parent, idx[i - 1]);
+  }
+  std::vector<std::vector<uint32_t>> patches;
+  {
+    std::vector<int> id_of(np, -1);
+    for (uint32_t i = 0; i < np; ++i) {
+      const uint32_t r = find(parent, i);
+      if (id_of[r] < 0) id_of[r] = static_cast<int>(patches.size()), patches.emplace_back();
+      patches[id_of[r]].push_back(i);
+    }
+  }
+  const std::vector<uint32_t> cut_a = cut_vertices(a, pairs, false), cut_b = cut_vertices(b, pairs, true);
+  const double scale = std::max(a.length_scale, b.length_scale);
+  const glm::dmat3 rt = glm::transpose(f.rotation);
+  std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
+  std::vector<double> key;
+
+  for (size_t pid = 0; pid < patches.size(); ++pid) {
+    const auto& patch = patches[pid];
+    glm::dvec3 sum(0.0), sum_a(0.0), lo(INFINITY), hi(-INFINITY);
+    for (uint32_t pi : patch) {
+      const IntersectPair& p = pairs[pi];
+      const double w = glm::length(p.q - p.p) + 1e-9 * scale;  // a touching point still votes
+      const glm::dvec3 na = a.triangle_normals[p.ta], nb = f.rotation * b.triangle_normals[p.tb];
+      sum += (na - nb) * w, sum_a += na * w;
+      lo = glm::min(lo, glm::min(p.p, p.q)), hi = glm::max(hi, glm::max(p.p, p.q));
+    }
+    glm::dvec3 n = glm::length(sum) > 1e-9 * glm::length(sum_a) ? sum : sum_a;
+    if (!(glm::length(n) > 0)) n = glm::dvec3(0, 0, 1);  // every cut triangle degenerate: any unit vector
+    n = glm::normalize(n);  // |n| > 0 checked above
+    double cmin = INFINITY, cmax = -INFINITY;
+    for (uint32_t pi : patch)
+      for (const glm::dvec3& c : {pairs[pi].p, pairs[pi].q}) cmin = std::min(cmin, glm::dot(n, c)), cmax = std::max(cmax, glm::dot(n, c));
+    const double reach = 2 * glm::length(hi - lo) + 1e-6 * scale;  // rays longer than the patch's size would leave it
+
+    size_t produced = 0;
+    in_b.clear(), in_a.clear();
+    inside_vertices(b, true, f, a, pairs, patch, cut_b, in_b);
+    inside_vertices(a, false, f, b, pairs, patch, cut_a, in_a);
+    key.clear();
+    for (const auto& v : in_b) key.push_back(cmax - glm::dot(n, v.second));
+    pick(in_b, key);
+    key.clear();
+    for (const auto& v : in_a) key.push_back(glm::dot(n, v.second) - cmin);
+    pick(in_a, key);
+    for (const auto& v : in_b) {  // B's vertex inside A: exit A along +n
+      int32_t hit = -1;
+      const double t = ray_cast(a, v.second, n, reach + std::max(0.0, cmax - glm::dot(n, v.second)), &hit);
+      if (t < 0) continue;
+      ContactCandidate c;
+      c.contact.pos = v.second + n * (0.5 * t);
+      c.contact.normal = n;
+      c.contact.dist = -t;
+      c.contact.tri_a = hit;
+      c.patch = static_cast<int>(pid);
+      out.push_back(c), ++produced;
+    }
+    for (const auto& v : in_a) {  // A's vertex inside B: exit B along -n, cast in B's frame
+      int32_t hit = -1;
+      const double t = ray_cast(b, f.apply_inverse(v.second), rt * -n, reach + std::max(0.0, glm::dot(n, v.second) - cmin), &hit);
+      if (t < 0) continue;
+      ContactCandidate c;
+      c.contact.pos = v.second - n * (0.5 * t);
+      c.contact.normal = n;
+      c.contact.dist = -t;
+      c.contact.tri_b = hit;
+      c.patch = static_cast<int>(pid);
+      out.push_back(c), ++produced;
+    }
+    if (produced == 0) {
+      for (uint32_t pi : patch) {
+        ContactCandidate c;
+        c.contact.pos = (pairs[pi].p + pairs[pi].q) * 0.5;
+        c.contact.normal = n;
+        c.contact.dist = 0;
+        c.contact.tri_a = static_cast<int32_t>(pairs[pi].ta);
+        c.contact.tri_b = static_cast<int32_t>(pairs[pi].tb);
+        c.patch = static_cast<int>(pid);
+        out.push_back(c);
+      }
+    }
+  }
+}
+
+}  // namespace kcbp::detail
