@@ -11,6 +11,16 @@ add_library(kcbp_core STATIC
   src/sphere_partition.cc
   src/support_search.cc
   # collision
+  src/bvh_build.cc
+  src/bvh_ray.cc
+  src/clip_polytope.cc
+  src/collide_common.cc
+  src/collide_mesh.cc
+  src/collide_primitive.cc
+  src/contact_reduce.cc
+  src/mesh_contacts.cc
+  src/primitive_sdf.cc
+  src/triangle_tests.cc
 )
 target_include_directories(kcbp_core PUBLIC include)
 target_link_libraries(kcbp_core PUBLIC glm::glm Threads::Threads PRIVATE CGAL::CGAL embree)

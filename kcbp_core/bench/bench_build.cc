@@ -38,9 +38,11 @@ double median_ms(int repeats, const std::function<void()>& f) {
   return t[t.size() / 2];
 }
 
-std::vector<std::string> find_meshes(std::string& out_source) {
+std::vector<std::string> find_meshes(const std::string& only, std::string& out_source) {
   std::vector<std::string> out;
-  for (const char* dir : {"../shared/meshes/classic", "models/meshes"}) {
+  std::vector<std::string> dirs = {"../shared/meshes/classic", "models/meshes"};
+  if (!only.empty()) dirs = {only};
+  for (const auto& dir : dirs) {
     if (!fs::exists(dir)) continue;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
       const auto ext = e.path().extension().string();
@@ -80,17 +82,26 @@ const char* verdict(bool ok) { return ok ? "PASS" : "FAIL"; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  // --quick: fewer k values; --meshes DIR: only the meshes below DIR.
+  bool quick = false;
+  std::string only;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--meshes" && i + 1 < argc) only = argv[++i];
+    else return std::fprintf(stderr, "usage: kcbp_bench_build [--quick] [--meshes DIR]\n"), 2;
+  }
   std::string source;
-  const auto meshes = find_meshes(source);
+  const auto meshes = find_meshes(only, source);
   if (meshes.empty()) {
     std::fprintf(stderr, "bench_build: no meshes in ../shared/meshes/classic or models/meshes\n");
     return 2;
   }
   std::printf("# k-CBP construction benchmark (meshes from %s)\n\n", source.c_str());
   std::vector<int> ks;
-  for (int k = 10; k <= 40; k += quick ? 6 : 2) ks.push_back(k);
-  ks.push_back(44);
+  if (quick) ks = {10, 14, 18, 26, 34, 44};
+  else for (int k = 10; k <= 40; k += 2) ks.push_back(k);
+  if (!quick) ks.push_back(44);
 
   std::printf("## Tightness tau = V(hull) / V(polytope), default options (grid 10, refine 40)\n\n");
   std::printf("| mesh | hull faces |");

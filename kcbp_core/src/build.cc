@@ -117,9 +117,11 @@ glm::dvec3 pivot_direction(const std::vector<glm::dvec3>& proxy, const glm::dvec
 // moving n_i towards (g_i - p_i) shrinks the volume. Planes that lost their face are re-aimed at
 // the polytope's vertex sticking out furthest beyond the points. A step is kept only when the
 // volume drops; the step grows on success and halves on failure.
-std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std::vector<glm::dvec3> normals, int iterations) {
+std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std::vector<glm::dvec3> normals, int iterations,
+                                       double* out_volume) {
   const auto search = make_cpu_reference_search();
   Polytope best;
+  *out_volume = INFINITY;
   try {
     best = polytope_of(proxy, normals, *search);
   } catch (const InputError&) {
@@ -174,6 +176,7 @@ std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std
     }
     step *= 0.5;
   }
+  *out_volume = best.volume;
   return best.normals;
 }
 
@@ -231,7 +234,10 @@ BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions
   std::vector<glm::dvec3> normals = cluster_normals(faces, options.k, resolve_keep(options), options.kmeans, &kmeans);
   const double kmeans_ms = ms_since(t0);
   t0 = Clock::now();
-  if (options.refine_iterations > 0) normals = refine_normals(approx.hull.points, normals, options.refine_iterations);
+  {
+    double volume = INFINITY;
+    normals = refine_normals(approx.hull.points, normals, options.refine_iterations, &volume);
+  }
   const double refine_ms = ms_since(t0);
 
   BuildResult out;
@@ -241,6 +247,17 @@ BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions
     // k-means can leave a direction uncovered when the hull has few faces: the equal-area
     // normals always surround the origin, so they always bound the points.
     out = build_from_normals(points, equal_area_normals(options.k), options.search, what);
+  }
+  // Where a k-DOP of the same k exists it competes on the real points: on box-like shapes the
+  // axis slabs can beat clustered normals by a hair, and a k-CBP should never lose to them.
+  if (options.k == 6 || options.k == 14 || options.k == 18 || options.k == 26) {
+    BuildResult dop = build_kdop(points, options.k, what, options.search);
+    if (dop.polytope.volume < out.polytope.volume) {
+      dop.timings.search_ms += out.timings.search_ms, dop.timings.intersect_ms += out.timings.intersect_ms;
+      out = std::move(dop);
+    } else {
+      out.timings.search_ms += dop.timings.search_ms, out.timings.intersect_ms += dop.timings.intersect_ms;
+    }
   }
   out.timings.approx_hull_ms = approx_ms;
   out.timings.kmeans_ms = kmeans_ms;

@@ -66,8 +66,10 @@ TEST(Build, EveryShippedMeshIsBoundedTightly) {
     const BuildResult r = build_from_normals(m.vertices, b.polytope.normals, ref.get(), path);
     EXPECT_EQ(r.polytope.support_index, b.polytope.support_index) << path;
     EXPECT_EQ(r.polytope.offsets, b.polytope.offsets) << path;
+    const double dop_volume = build_kdop(m.vertices, 26).polytope.volume;
+    EXPECT_LE(b.polytope.volume, dop_volume * (1 + 1e-12)) << path << ": the k-CBP must never lose to the 26-DOP";
     sum_tau += hull / b.polytope.volume;
-    sum_dop += hull / build_kdop(m.vertices, 26).polytope.volume;
+    sum_dop += hull / dop_volume;
     ++counted;
   }
   ASSERT_GE(counted, 3);

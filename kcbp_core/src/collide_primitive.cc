@@ -1,0 +1,149 @@
+// Mesh against a primitive: the primitive's bounding sphere descends A's BVH (sphere test, then
+// the node's k slabs); each triangle near enough gives the point of least signed distance to
+// the primitive, plus the primitive's own extreme features (box corners, capsule end spheres,
+// cylinder rim points deepest below the triangle's plane) where they project onto the triangle,
+// so that a box or a cylinder lying on a few large triangles still gets contacts across its face.
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "collide_internal.h"
+#include "kcbp/error.h"
+#include "kcbp/primitive_sdf.h"
+
+namespace kcbp {
+namespace {
+
+using glm::dvec3;
+
+bool projects_inside(const dvec3& p, const Tri& t, const dvec3& n) {
+  for (int i = 0; i < 3; ++i)
+    if (glm::dot(glm::cross(t.v[(i + 1) % 3] - t.v[i], p - t.v[i]), n) < 0) return false;
+  return true;
+}
+
+// A feature point f of the primitive inflated by radius r (primitive frame), against triangle t
+// with unit normal n: a candidate when it lies over the triangle and within the margin.
+void feature_candidate(const dvec3& f, double r, const Tri& t, const dvec3& n, double margin, double limit,
+                       int32_t tri, std::vector<Contact>& out) {
+  const double h = glm::dot(n, f - t.v[0]);
+  const dvec3 q = f - n * h;
+  const double dist = h - r;
+  if (dist > margin || dist < -limit || !projects_inside(q, t, n)) return;
+  Contact c;
+  c.pos = q + n * (0.5 * dist);
+  c.normal = n;
+  c.dist = dist;
+  c.tri_a = tri;
+  out.push_back(c);
+}
+
+}  // namespace
+
+int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
+            const CollideOptions& o, CollideResult& out) {
+  out.intersect = false;
+  out.contacts.clear();
+  out.pairs.clear();
+  out.stats = QueryStats{};
+  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide: margin must be finite and >= 0");
+  if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1");
+  check_primitive(prim);
+  const detail::RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, primitive)");
+  const double radius = bounding_radius(prim), sep = o.margin + a.cull_slop;
+  const dvec3 center = f.translation;  // the primitive's origin in A's frame
+  const glm::vec3 center_f(center);
+
+  std::vector<Contact> found;  // primitive frame
+  uint32_t stack[130];  // depth <= 64
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const uint32_t i = stack[--top];
+    const BvhNode& n = a.nodes[i];
+    ++out.stats.node_tests;
+    const dvec3 d = dvec3(n.center) - center;
+    const double rr = double(n.radius) + radius + sep;
+    if (glm::dot(d, d) > rr * rr) continue;
+    if (o.node_test != NodeTest::kSphere) {
+      const float* off = a.node_offsets(i);
+      float worst = -INFINITY;
+      for (int j = 0, k = a.k(); j < k; ++j) worst = std::max(worst, glm::dot(a.normals_f[j], center_f) - off[j]);
+      if (worst - radius > sep) continue;
+    }
+    if (!n.leaf()) {
+      for (uint32_t c : n.child)
+        if (c != kInvalidNode && top < 130) stack[top++] = c;
+      continue;
+    }
+    for (uint32_t j = n.first; j < n.first + n.count; ++j) {
+      const uint32_t tid = a.leaf_triangles[j];
+      const dvec3 nt_a = a.triangle_normals[tid];
+      if (nt_a == dvec3(0.0)) continue;  // zero area: never in contact
+      ++out.stats.triangle_tests;
+      const Tri ta = detail::triangle(a, tid);
+      const dvec3 c = closest_on_triangle(center, ta);
+      if (glm::length(c - center) > radius + o.margin) continue;
+      // Work in the primitive's frame, where its sizes apply.
+      Tri tp;
+      for (int v = 0; v < 3; ++v) tp.v[v] = f.apply_inverse(ta.v[v]);
+      const dvec3 nt = glm::transpose(f.rotation) * nt_a;
+      dvec3 x;
+      const double dist = min_sdf_on_triangle(prim, tp, x);
+      if (dist > o.margin) continue;
+      if (dist <= 0) {
+        out.intersect = true;
+        if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
+        if (o.boolean_only) return 0;
+      }
+      dvec3 g;
+      primitive_sdf(prim, x, &g);
+      Contact ct;
+      ct.normal = -g;                  // B moves along -grad to leave x: from A to B
+      ct.pos = x - g * (0.5 * dist);  // midway between x and the primitive's surface point x - g dist
+      ct.dist = dist;
+      ct.tri_a = static_cast<int32_t>(tid);
+      found.push_back(ct);
+      const double limit = radius;  // deeper than the primitive's size: the feature is through the wall
+      const dvec3& s = prim.size;
+      switch (prim.type) {
+        case PrimitiveType::kBox:
+          for (int k = 0; k < 8; ++k)
+            feature_candidate({k & 1 ? s.x : -s.x, k & 2 ? s.y : -s.y, k & 4 ? s.z : -s.z}, 0, tp, nt, o.margin, limit,
+                              static_cast<int32_t>(tid), found);
+          break;
+        case PrimitiveType::kCapsule:
+          for (double z : {-s.y, s.y}) feature_candidate({0, 0, z}, s.x, tp, nt, o.margin, limit, static_cast<int32_t>(tid), found);
+          break;
+        case PrimitiveType::kCylinder: {
+          // On each cap circle the rim point deepest along -nt and three more at right angles,
+          // so that a cylinder standing on its cap gets a spread of contacts too.
+          const dvec3 lateral(-nt.x, -nt.y, 0);
+          const double l = glm::length(lateral);
+          const dvec3 u = l > 1e-12 ? lateral / l : dvec3(1, 0, 0);  // l > 0 guards; face-on: every rim point ties
+          const dvec3 w(-u.y, u.x, 0);
+          for (double z : {-s.y, s.y})
+            for (const dvec3& e : {u, w, -u, -w})
+              feature_candidate(e * s.x + dvec3(0, 0, z), 0, tp, nt, o.margin, limit, static_cast<int32_t>(tid), found);
+          break;
+        }
+        default: break;
+      }
+    }
+  }
+  if (o.boolean_only) return 0;
+  std::vector<ContactCandidate> cands;
+  for (const Contact& c : found) {
+    ContactCandidate cc;
+    cc.contact = c;
+    cc.contact.pos = f.apply(c.pos);
+    cc.contact.normal = f.rotation * c.normal;
+    if (cc.contact.dist <= 0) out.intersect = true;
+    cands.push_back(cc);
+  }
+  detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, radius), out);
+  return static_cast<int>(out.contacts.size());
+}
+
+}  // namespace kcbp
