@@ -33,10 +33,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmd_collide.cc)
   target_compile_definitions(kcbp PRIVATE KCBP_HAVE_COLLIDE_CLI)
 endif()
 
+add_executable(kcbp_bench_collide bench/bench_collide.cc)
+target_link_libraries(kcbp_bench_collide PRIVATE kcbp_core)
+
 add_executable(kcbp_bench_build bench/bench_build.cc)
 target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
 
 set(KCBP_CORE_TESTS approx_hull build halfspace mesh_io normals sphere_partition support_search)
+# collision core
+list(APPEND KCBP_CORE_TESTS collide_pairs)
 if(KCBP_BUILD_TESTS)
   foreach(t ${KCBP_CORE_TESTS})
     kcbp_test(test_${t} tests/test_${t}.cc LIBS kcbp_core)

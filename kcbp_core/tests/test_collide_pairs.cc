@@ -1,0 +1,115 @@
+// The intersecting triangle pairs the BVH query finds equal the brute-force set (every pair
+// tested, after an exact AABB pre-filter), over 10^4 random poses of concave mesh pairs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+#include <string>
+
+#include "kcbp/bvh.h"
+#include "kcbp/collide.h"
+#include "kcbp/triangle_tests.h"
+#include "shapes.h"
+
+namespace kcbp {
+namespace {
+
+using Pairs = std::vector<std::pair<int32_t, int32_t>>;
+
+Pose random_pose(std::mt19937& rng, double spread) {
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-spread, spread);
+  double q[4] = {g(rng), g(rng), g(rng), g(rng)};
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);  // > 0 almost surely
+  for (double& x : q) x /= n;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  Pose p;
+  p.rotation[0] = {1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)};
+  p.rotation[1] = {2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)};
+  p.rotation[2] = {2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)};
+  p.translation = {u(rng), u(rng), u(rng)};
+  return p;
+}
+
+Pairs brute_force(const TriMesh& a, const TriMesh& b, const Pose& pb) {
+  std::vector<Tri> tb(b.triangles.size());
+  std::vector<glm::dvec3> lo(tb.size()), hi(tb.size());
+  for (size_t j = 0; j < tb.size(); ++j) {
+    for (int v = 0; v < 3; ++v) tb[j].v[v] = pb.rotation * b.vertices[b.triangles[j][v]] + pb.translation;
+    lo[j] = glm::min(tb[j].v[0], glm::min(tb[j].v[1], tb[j].v[2]));
+    hi[j] = glm::max(tb[j].v[0], glm::max(tb[j].v[1], tb[j].v[2]));
+  }
+  Pairs out;
+  for (size_t i = 0; i < a.triangles.size(); ++i) {
+    Tri ta;
+    for (int v = 0; v < 3; ++v) ta.v[v] = a.vertices[a.triangles[i][v]];
+    const glm::dvec3 l = glm::min(ta.v[0], glm::min(ta.v[1], ta.v[2])), h = glm::max(ta.v[0], glm::max(ta.v[1], ta.v[2]));
+    for (size_t j = 0; j < tb.size(); ++j) {
+      if (l.x > hi[j].x || l.y > hi[j].y || l.z > hi[j].z || lo[j].x > h.x || lo[j].y > h.y || lo[j].z > h.z) continue;
+      if (tri_tri_intersect(ta, tb[j])) out.push_back({int32_t(i), int32_t(j)});
+    }
+  }
+  return out;
+}
+
+// Runs `poses` random poses; returns the fraction that intersect.
+double check_pairs(const TriMesh& ma, const TriMesh& mb, int poses, double spread, uint32_t seed,
+                   const MeshBvhOptions& bo = {}) {
+  const auto a = build_mesh_bvh(ma, bo), b = build_mesh_bvh(mb, bo);
+  std::mt19937 rng(seed);
+  CollideOptions o;
+  o.want_pairs = true;
+  CollideResult r;
+  int hits = 0;
+  for (int i = 0; i < poses; ++i) {
+    const Pose pb = random_pose(rng, spread);
+    collide(*a, Pose{}, *b, pb, o, r);
+    Pairs got = r.pairs;
+    std::sort(got.begin(), got.end());
+    const Pairs want = brute_force(ma, mb, pb);
+    EXPECT_EQ(got, want) << ma.name << " vs " << mb.name << " pose " << i;
+    if (got != want) return -1;
+    EXPECT_EQ(r.intersect, !want.empty());
+    hits += !want.empty();
+  }
+  return double(hits) / poses;
+}
+
+TriMesh shipped(const std::string& name) {
+  const char* dir = std::getenv("KCBP_MODELS");
+  return read_mesh(std::string(dir ? dir : "models") + "/meshes/" + name);
+}
+
+TEST(CollidePairs, IcosphereTorusMatchesBruteForce) {
+  const double rate = check_pairs(test::icosphere(2, 0.6), test::torus(1.0, 0.35, 24, 12), 4000, 1.2, 1);
+  EXPECT_GT(rate, 0.3);
+  EXPECT_LT(rate, 0.8);
+}
+
+TEST(CollidePairs, BowlSphereMatchesBruteForce) {
+  const double rate = check_pairs(test::bowl(1.0, 0.85, 10, 24), test::icosphere(2, 0.4), 3000, 1.0, 2);
+  EXPECT_GT(rate, 0.3);
+  EXPECT_LT(rate, 0.8);
+}
+
+TEST(CollidePairs, EqualAreaNormalsAndLeafOneMatchBruteForce) {
+  MeshBvhOptions bo;
+  bo.normals = NodeNormals::kEqualArea;
+  bo.leaf = 1;
+  bo.k = 14;
+  const double rate = check_pairs(test::torus(1.0, 0.3, 20, 10), test::torus(0.8, 0.25, 16, 10), 1000, 1.0, 3, bo);
+  EXPECT_GT(rate, 0.3);
+}
+
+TEST(CollidePairs, ShippedPegAndHoleMatchBruteForce) {
+  const TriMesh peg = shipped("factory_round_peg_8mm.obj"), hole = shipped("factory_round_hole_8mm.obj");
+  // Scale of the parts: the spread is a fraction of the hole's size.
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const auto& v : hole.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  const double rate = check_pairs(hole, peg, 2000, 0.25 * glm::length(hi - lo), 4);
+  EXPECT_GT(rate, 0.2);
+}
+
+}  // namespace
+}  // namespace kcbp
