@@ -1,6 +1,10 @@
 // Choosing a support-search backend by name, for the CLI, the plugin and the Python bindings.
 // Names: "cpu" (the fast CPU search), "cpu-reference", "gl-zbuffer", "gl-pingpong", "gl-compute",
-// and "auto". GL contexts: "auto", "egl", "osmesa"; the environment variable KCBP_GL overrides "auto".
+// and "auto". GL contexts: "auto", "egl", "osmesa", and the finer "egl-device" (EGL device platform,
+// hardware first) and "egl-surfaceless" (Mesa's surfaceless platform); the environment variable
+// KCBP_GL overrides "auto". Every GL backend returns the CPU reference's indices and offsets.
+// Test hooks: KCBP_GL_FAULT=nolib|nocontext|shader|oldgl injects a failure (src/gl/faults.h);
+// KCBP_GL_AUTO_SOFTWARE=1 lets "auto" take a software context whatever the problem size.
 #pragma once
 #include <cstddef>
 #include <memory>

@@ -1,0 +1,1 @@
+int kcbp_placeholder_bench_gl;

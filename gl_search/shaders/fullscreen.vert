@@ -1,0 +1,5 @@
+// One triangle covering the viewport: the ping-pong pass runs one fragment per lane.
+void main() {
+  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));  // (0,0) (2,0) (0,2)
+  gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}

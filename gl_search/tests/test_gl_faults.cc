@@ -1,0 +1,1 @@
+int kcbp_placeholder_test_gl_faults;
