@@ -78,8 +78,9 @@ std::unique_ptr<SupportSearch> make_auto(const BackendRequest& request, std::str
         errors += std::string(errors.empty() ? "" : "; ") + t->name + ": the context is software";
         continue;
       }
-      log_choice("kcbp: support search auto -> " + search->name() + " (hardware GPU, " + std::to_string(request.work_hint) +
-                     " point-normal pairs)", out_log);
+      log_choice("kcbp: support search auto -> " + search->name() + " (" +
+                     (allow_software ? std::string("KCBP_GL_AUTO_SOFTWARE=1") : "hardware GPU, " + std::to_string(request.work_hint) + " point-normal pairs") +
+                     ")", out_log);
       return search;
     } catch (const BackendError& e) {
       errors += std::string(errors.empty() ? "" : "; ") + e.what();
@@ -94,8 +95,10 @@ std::unique_ptr<SupportSearch> make_support_search(const BackendRequest& request
   if (request.backend == "cpu") return make_cpu_fast_search();
   if (request.backend == "cpu-reference") return make_cpu_reference_search();
   if (request.backend == "auto") return make_auto(request, out_log);
-  if (const gl::TechniqueInfo* technique = gl_technique(request.backend))
+  if (const gl::TechniqueInfo* technique = gl_technique(request.backend)) {
+    gl::active_gl_fault();  // a bad KCBP_GL_FAULT is an InputError here, not a BackendError from the GL thread
     return std::make_unique<gl::GlSupportSearch>(*technique, gl::parse_context_kind(context_name(request)));
+  }
   throw InputError("support search backend '" + request.backend +
                    "' is not one of cpu, cpu-reference, gl-zbuffer, gl-pingpong, gl-compute, auto");
 }

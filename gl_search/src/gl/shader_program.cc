@@ -2,7 +2,11 @@
 
 #include <glad/gl.h>
 
+#include <atomic>
+#include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "gl/faults.h"
 #include "gl/shader_sources.h"
@@ -26,9 +30,15 @@ ShaderProgram::ShaderProgram(const GladGLContext& gl, std::initializer_list<Stag
                              const std::string& who)
     : gl_(gl), who_(who) {
   const std::string version = std::string("#version ") + glsl_version + "\n";
-  // An injected fault makes the real compiler fail, so the real log reaches the message.
+  // An injected fault makes the real compiler fail, so the real log reaches the message. It is
+  // code, not an #error: Mesa keys its shader cache on the preprocessed text, so a cached shader
+  // plus an #error line (which preprocessing drops) still "compiles". A unique name per call
+  // keeps the text out of any cache.
+  static std::atomic<unsigned> injected{0};
   const std::string fault = active_gl_fault() == GlFault::kShaderCompile
-                                ? std::string("#error injected by ") + gl_fault_env_name() + "=shader\n" : "";
+                                ? "const int kcbp_fault = injected_by_KCBP_GL_FAULT_shader_" + std::to_string(getpid()) + "_" +
+                                      std::to_string(++injected) + ";\n"
+                                : "";
   const char* layout = shader_source("gpu_layout.h");
   std::vector<GLuint> shaders;
   auto cleanup = [&] {
@@ -40,7 +50,7 @@ ShaderProgram::ShaderProgram(const GladGLContext& gl, std::initializer_list<Stag
       cleanup();
       throw BackendError(who_ + ": shader " + stage.file_name + " was not embedded in the build");
     }
-    const char* parts[] = {version.c_str(), fault.c_str(), layout, "\n", body};
+    const char* parts[] = {version.c_str(), layout, "\n", fault.c_str(), body};
     GLuint shader = gl_.CreateShader(stage.type);
     shaders.push_back(shader);
     gl_.ShaderSource(shader, 5, parts, nullptr);
