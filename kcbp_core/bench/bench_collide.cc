@@ -1,1 +1,225 @@
-int main(){}
+// kcbp_bench_collide [OUT_DIR] [POSES]: collision query costs on a 5k-triangle icosphere against a
+// 5k-triangle torus and on shipped concave pairs, for k = 14, 26, 44 and each node test.
+// Writes OUT_DIR/<case>_{a,b}.obj, <case>_poses.txt and results.json so that
+// kcbp_core/bench/fcl_compare.py runs FCL on the very same meshes and poses and prints ratios.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../tests/shapes.h"
+#include "../tools/pose_file.h"
+#include "kcbp/bvh.h"
+#include "kcbp/collide.h"
+#include "kcbp/gjk.h"
+
+namespace {
+
+using namespace kcbp;
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct Case {
+  std::string name;
+  TriMesh a, b;
+};
+
+// Random poses (B in A's frame) for which the meshes intersect, by the query itself; each pose
+// is written as x y z qw qx qy qz.
+std::vector<std::array<double, 7>> overlapping_poses(const MeshBvh& a, const MeshBvh& b, int n, double spread, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-spread, spread);
+  std::vector<std::array<double, 7>> out;
+  CollideOptions o;
+  o.boolean_only = true;
+  CollideResult r;
+  for (int tries = 0; static_cast<int>(out.size()) < n && tries < 200 * n; ++tries) {
+    std::array<double, 7> p{u(rng), u(rng), u(rng), g(rng), g(rng), g(rng), g(rng)};
+    const double qn = std::sqrt(p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]);  // > 0 almost surely
+    for (int i = 3; i < 7; ++i) p[i] /= qn;
+    Pose pose;
+    pose.translation = {p[0], p[1], p[2]};
+    pose.rotation = cli::quat_to_matrix(p[3], p[4], p[5], p[6]);
+    collide(a, Pose{}, b, pose, o, r);
+    if (r.intersect) out.push_back(p);
+  }
+  return out;
+}
+
+Pose to_pose(const std::array<double, 7>& p) {
+  Pose pose;
+  pose.translation = {p[0], p[1], p[2]};
+  pose.rotation = cli::quat_to_matrix(p[3], p[4], p[5], p[6]);
+  return pose;
+}
+
+struct Run {
+  double median_us = 0, node_tests = 0, gjk_calls = 0, tri_tests = 0, contacts = 0;
+};
+
+Run run_queries(const MeshBvh& a, const MeshBvh& b, const std::vector<Pose>& poses, const CollideOptions& o) {
+  Run r;
+  std::vector<double> us;
+  CollideResult res;
+  for (const Pose& p : poses) {
+    const auto t0 = Clock::now();
+    collide(a, Pose{}, b, p, o, res);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    r.node_tests += res.stats.node_tests, r.gjk_calls += res.stats.gjk_calls, r.tri_tests += res.stats.triangle_tests;
+    r.contacts += res.contacts.size();
+  }
+  const double n = std::max<size_t>(poses.size(), 1);
+  r.node_tests /= n, r.gjk_calls /= n, r.tri_tests /= n, r.contacts /= n;
+  r.median_us = median(us);
+  return r;
+}
+
+// Cost of one GJK node test: inner nodes of similar size at relative poses that put their
+// centres within the sum of their radii (so some overlap, some do not).
+double gjk_ns(const MeshBvh& a, const MeshBvh& b, double* overlap_rate) {
+  std::mt19937 rng(7);
+  std::vector<uint32_t> ia, ib;
+  for (uint32_t i = 0; i < a.nodes.size(); ++i)
+    if (!a.nodes[i].leaf()) ia.push_back(i);
+  for (uint32_t i = 0; i < b.nodes.size(); ++i)
+    if (!b.nodes[i].leaf()) ib.push_back(i);
+  struct T { uint32_t i, j; Pose p; };
+  std::vector<T> tests;
+  std::normal_distribution<double> g;
+  for (int t = 0; t < 20000; ++t) {
+    const uint32_t i = ia[rng() % ia.size()], j = ib[rng() % ib.size()];
+    double q[4] = {g(rng), g(rng), g(rng), g(rng)};
+    const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    Pose p;
+    p.rotation = cli::quat_to_matrix(q[0] / qn, q[1] / qn, q[2] / qn, q[3] / qn);
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    const double reach = 0.8 * (a.nodes[i].radius + b.nodes[j].radius);
+    p.translation = glm::dvec3(a.nodes[i].center) + dir * reach - p.rotation * glm::dvec3(b.nodes[j].center);
+    tests.push_back({i, j, p});
+  }
+  int overlaps = 0;
+  const auto t0 = Clock::now();
+  for (const T& t : tests) {
+    const BvhNode &na = a.nodes[t.i], &nb = b.nodes[t.j];
+    PointsSupport sa{&a.node_vertices[na.vert_first], na.vert_count};
+    Transformed<PointsSupport> sb{{&b.node_vertices[nb.vert_first], nb.vert_count}, t.p.rotation, t.p.translation};
+    GjkInput in;
+    in.initial_direction = glm::dvec3(na.center) - (t.p.rotation * glm::dvec3(nb.center) + t.p.translation);
+    in.separation = a.cull_slop + b.cull_slop;
+    in.tolerance = 1e-3 * in.separation;
+    overlaps += gjk(sa, sb, in).status != GjkStatus::kSeparated;
+  }
+  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / tests.size();
+  *overlap_rate = double(overlaps) / tests.size();
+  return ns;
+}
+
+TriMesh load(const std::string& name) {
+  const char* dir = std::getenv("KCBP_MODELS");
+  return read_mesh(std::string(dir ? dir : "models") + "/meshes/" + name);
+}
+
+double spread_of(const TriMesh& m) {
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (const auto& v : m.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  return 0.3 * glm::length(hi - lo);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string out_dir = argc > 1 ? argv[1] : "out/bench_collide";
+  const int n_poses = argc > 2 ? std::atoi(argv[2]) : 1000;
+  std::filesystem::create_directories(out_dir);
+  std::vector<Case> cases;
+  cases.push_back({"icosphere_torus", test::icosphere(4, 0.5), test::torus(1.0, 0.3, 50, 50)});
+  try {
+    cases.push_back({"hole_peg", load("factory_round_hole_8mm.obj"), load("factory_round_peg_8mm.obj")});
+    cases.push_back({"nut_bolt", load("factory_nut_m16.obj"), load("factory_bolt_m16.obj")});
+    cases.push_back({"bowl_cup", load("bowl.stl"), load("cup.stl")});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skipping shipped pairs: %s\n", e.what());
+  }
+  std::ofstream json(out_dir + "/results.json");
+  json << "{\"cases\": [\n";
+  std::printf("%-16s %4s %6s %9s %6s %10s | %10s %8s %7s %7s | %10s %8s %8s | %8s %7s\n", "case", "k", "tris", "build_ms", "B/node",
+              "verts/node", "bool_us", "nodes", "gjk", "tris", "full4_us", "nodes", "tris", "gjk_ns", "ovl");
+  bool first_json = true;
+  for (const Case& c : cases) {
+    std::vector<std::array<double, 7>> raw;
+    std::vector<Pose> poses;
+    for (int k : {14, 26, 44}) {
+      MeshBvhOptions bo;
+      bo.k = k;
+      const auto a = build_mesh_bvh(c.a, bo), b = build_mesh_bvh(c.b, bo);
+      if (raw.empty()) {
+        raw = overlapping_poses(*a, *b, n_poses, spread_of(c.a), 11);
+        for (const auto& p : raw) poses.push_back(to_pose(p));
+        std::ofstream pf(out_dir + "/" + c.name + "_poses.txt");
+        pf.precision(17);
+        for (const auto& p : raw) pf << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << p[3] << ' ' << p[4] << ' ' << p[5] << ' ' << p[6] << '\n';
+        std::vector<std::vector<uint32_t>> fa, fb;
+        for (const auto& t : c.a.triangles) fa.push_back({t[0], t[1], t[2]});
+        for (const auto& t : c.b.triangles) fb.push_back({t[0], t[1], t[2]});
+        write_obj(out_dir + "/" + c.name + "_a.obj", c.a.vertices, fa);
+        write_obj(out_dir + "/" + c.name + "_b.obj", c.b.vertices, fb);
+      }
+      CollideOptions ob;
+      ob.boolean_only = true;
+      CollideOptions of;
+      of.max_contacts = 4;
+      // Warm up caches once, then measure.
+      run_queries(*a, *b, poses, ob);
+      const Run rb = run_queries(*a, *b, poses, ob), rf = run_queries(*a, *b, poses, of);
+      // GJK on inner nodes too: needs the clipped inner-node vertices.
+      MeshBvhOptions bi = bo;
+      bi.inner_vertices = true;
+      const auto ai = build_mesh_bvh(c.a, bi), bbi = build_mesh_bvh(c.b, bi);
+      double ovl = 0;
+      const double gns = gjk_ns(*ai, *bbi, &ovl);
+      const Run ib = run_queries(*ai, *bbi, poses, ob), iff = run_queries(*ai, *bbi, poses, of);
+      const double inner_build_ms = bvh_stats(*ai).build_ms + bvh_stats(*bbi).build_ms;
+      const BvhStats sa = bvh_stats(*a), sb = bvh_stats(*b);
+      const double build_ms = sa.build_ms + sb.build_ms;
+      std::printf("%-16s %4d %6zu %9.2f %6.0f %10.1f | %10.2f %8.1f %7.1f %7.1f | %10.2f %8.1f %8.1f | %8.0f %7.2f\n", c.name.c_str(), k,
+                  c.a.triangles.size() + c.b.triangles.size(), build_ms, (sa.bytes_per_node * sa.nodes + sb.bytes_per_node * sb.nodes) / (sa.nodes + sb.nodes),
+                  (sa.mean_node_vertices * sa.nodes + sb.mean_node_vertices * sb.nodes) / (sa.nodes + sb.nodes), rb.median_us,
+                  rb.node_tests, rb.gjk_calls, rb.tri_tests, rf.median_us, rf.node_tests, rf.tri_tests, gns, ovl);
+      std::printf("%-16s %4s %6s %9.2f %6.0f %10.1f | %10.2f %8.1f %7.1f %7.1f | %10.2f %8.1f %8.1f |   (GJK on inner nodes too)\n", "", "", "",
+                  inner_build_ms, bvh_stats(*ai).bytes_per_node, bvh_stats(*ai).mean_node_vertices, ib.median_us, ib.node_tests, ib.gjk_calls,
+                  ib.tri_tests, iff.median_us, iff.node_tests, iff.tri_tests);
+      // Node-test variants at k = 26 (the cascade's levels).
+      if (k == 26) {
+        for (auto [nt, label] : {std::pair{NodeTest::kSphere, "sphere"}, std::pair{NodeTest::kSlabs, "slabs"}}) {
+          CollideOptions v = of;
+          v.node_test = nt;
+          CollideOptions vb = ob;
+          vb.node_test = nt;
+          const Run xb = run_queries(*a, *b, poses, vb), xf = run_queries(*a, *b, poses, v);
+          std::printf("%-16s %4s %6s %9s %6s %10s | %10.2f %8.1f %7s %7.1f | %10.2f %8.1f %8.1f |   (node test: %s only)\n", "", "", "", "", "", "",
+                      xb.median_us, xb.node_tests, "-", xb.tri_tests, xf.median_us, xf.node_tests, xf.tri_tests, label);
+        }
+      }
+      json << (first_json ? "" : ",\n") << "  {\"case\": \"" << c.name << "\", \"k\": " << k << ", \"poses\": " << poses.size()
+           << ", \"build_ms\": " << build_ms << ", \"build_a_ms\": " << sa.build_ms << ", \"build_b_ms\": " << sb.build_ms
+           << ", \"bool_us\": " << rb.median_us << ", \"full4_us\": " << rf.median_us << ", \"node_tests_bool\": " << rb.node_tests
+           << ", \"node_tests_full\": " << rf.node_tests << ", \"gjk_ns\": " << gns << ", \"inner_gjk_build_ms\": " << inner_build_ms << ", \"inner_gjk_bool_us\": " << ib.median_us
+           << ", \"inner_gjk_full4_us\": " << iff.median_us << ", \"bytes_per_node\": " << sa.bytes_per_node << "}";
+      first_json = false;
+    }
+  }
+  json << "\n]}\n";
+  std::printf("\nwrote %s/results.json; run: .venv/bin/python kcbp_core/bench/fcl_compare.py %s\n", out_dir.c_str(), out_dir.c_str());
+  return 0;
+}

@@ -180,8 +180,10 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   args.buildQuality = RTC_BUILD_QUALITY_MEDIUM;
   args.maxBranchingFactor = 2;
   args.maxDepth = 64;  // the pair traversal's fixed stack is sized from this (collide_mesh.cc)
-  args.minLeafSize = 1;
+  // Leaves of exactly `leaf` triangles where the mesh allows: SAH with unit costs would split
+  // down to one or two triangles, doubling the node count for no gain in the pair traversal.
   args.maxLeafSize = static_cast<unsigned>(std::min(options.leaf, int(RTC_BUILD_MAX_PRIMITIVES_PER_LEAF)));
+  args.minLeafSize = args.maxLeafSize;
   args.traversalCost = 1.0f;
   args.intersectionCost = 1.0f;
   args.bvh = ebvh;
@@ -286,6 +288,10 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     if (n.leaf()) {
       for (uint32_t m = group_begin[g]; m < group_begin[g + 1]; ++m) verts.push_back(b.vertices[members[m]]);
       ++g;
+    } else if (!options.inner_vertices) {
+      // No support points: the sphere below still bounds the node's k-CBP via its box corners.
+      for (int c = 0; c < 8; ++c)
+        verts.push_back({c & 1 ? box_hi[i].x : box_lo[i].x, c & 2 ? box_hi[i].y : box_lo[i].y, c & 4 ? box_hi[i].z : box_lo[i].z});
     } else if (clip_box_by_planes(box_lo[i], box_hi[i], b.normals.data(), &off[size_t(i) * k], k, b.cull_slop, verts) == 0) {
       for (int c = 0; c < 8; ++c)  // clipping lost the polytope to rounding: the box is conservative
         verts.push_back({c & 1 ? box_hi[i].x : box_lo[i].x, c & 2 ? box_hi[i].y : box_lo[i].y, c & 4 ? box_hi[i].z : box_lo[i].z});
@@ -296,6 +302,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     for (const auto& v : verts) r = std::max(r, glm::length(v - glm::dvec3(n.center)));
     n.radius = round_up(r + b.cull_slop);
     n.vert_first = static_cast<uint32_t>(b.node_vertices.size());
+    if (!n.leaf() && !options.inner_vertices) continue;  // vert_count 0: GJK skips this node
     n.vert_count = static_cast<uint32_t>(verts.size());
     for (const auto& v : verts) b.node_vertices.push_back(glm::vec3(v));
   }

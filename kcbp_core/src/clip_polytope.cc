@@ -19,9 +19,12 @@ struct Polys {
   void close_face() { start.push_back(static_cast<int>(pts.size())); }
 };
 
-bool lex_less(const glm::dvec3& a, const glm::dvec3& b) {
+inline bool lex_less(const glm::dvec3& a, const glm::dvec3& b) {
   return a.x < b.x || (a.x == b.x && (a.y < b.y || (a.y == b.y && a.z < b.z)));
 }
+struct LexLess {  // a functor, so std::sort inlines the comparison
+  bool operator()(const glm::dvec3& a, const glm::dvec3& b) const { return lex_less(a, b); }
+};
 
 // The point where the plane crosses edge ab, from the endpoints in lexicographic order so the
 // two faces sharing the edge agree exactly. da, db have opposite signs: |da - db| > 0.
@@ -56,8 +59,22 @@ void order_cap(std::vector<glm::dvec3>& cap, const glm::dvec3& n) {
   for (size_t i = 0; i < cap.size(); ++i) cap[i] = keyed[i].second;
 }
 
+// Small sets (a cap's points): quadratic, no sort.
+void dedupe_small(std::vector<glm::dvec3>& pts, double tol) {
+  size_t out = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    bool dup = false;
+    for (size_t j = 0; j < out && !dup; ++j) {
+      const glm::dvec3 d = pts[i] - pts[j];
+      dup = std::abs(d.x) <= tol && std::abs(d.y) <= tol && std::abs(d.z) <= tol;
+    }
+    if (!dup) pts[out++] = pts[i];
+  }
+  pts.resize(out);
+}
+
 void dedupe(std::vector<glm::dvec3>& pts, double tol) {
-  std::sort(pts.begin(), pts.end(), lex_less);
+  std::sort(pts.begin(), pts.end(), LexLess{});
   size_t out = 0;
   for (size_t i = 0; i < pts.size(); ++i) {
     bool dup = false;
@@ -105,7 +122,7 @@ int clip_box_by_planes(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dv
       if (next.pts.size() - before >= 3) next.close_face();
       else next.pts.resize(before);
     }
-    dedupe(cap, on_plane);
+    dedupe_small(cap, on_plane);
     if (cap.size() >= 3) {
       order_cap(cap, n);
       for (const auto& p : cap) next.pts.push_back(p);

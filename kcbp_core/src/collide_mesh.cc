@@ -48,7 +48,7 @@ struct Query {
     if (o.node_test == NodeTest::kSphere) return true;
     if (slab_separates(a, ia, glm::vec3(cb), nb.radius, float(sep))) return false;
     if (slab_separates(b, ib, glm::vec3(f.apply_inverse(ca)), na.radius, float(sep))) return false;
-    if (o.node_test == NodeTest::kSlabs) return true;
+    if (o.node_test == NodeTest::kSlabs || na.vert_count == 0 || nb.vert_count == 0) return true;
     ++stats.gjk_calls;
     PointsSupport sa{&a.node_vertices[na.vert_first], na.vert_count};
     Transformed<PointsSupport> sb{{&b.node_vertices[nb.vert_first], nb.vert_count}, f.rotation, f.translation};

@@ -25,14 +25,31 @@ void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contact
   std::sort(order.begin(), order.end(), deeper);
   std::vector<uint32_t> kept;
   std::vector<char> used(cands.size(), 0);
-  // 1. The deepest of each patch, deepest patches first.
+  // 1. The deepest of each patch, deepest patches first. Depths within `tie` of the deepest count
+  //    as equal (a flat face resting on a flat face): among those the one farthest from the
+  //    patch's centroid, so the spread step that follows starts from an extreme point and a
+  //    capped set spans the face instead of starting from its middle.
+  const double tie = spacing;  // flat-on-flat depths differ by rounding only; curved ones by more
   std::vector<int> patches_seen;
   for (uint32_t i : order) {
     if (static_cast<int>(kept.size()) >= max_contacts) break;
     const int p = cands[i].patch;
     if (std::find(patches_seen.begin(), patches_seen.end(), p) != patches_seen.end()) continue;
     patches_seen.push_back(p);
-    kept.push_back(i), used[i] = 1;
+    glm::dvec3 centroid(0.0);
+    int n = 0;
+    for (const auto& c : cands)
+      if (c.patch == p) centroid += c.contact.pos, ++n;
+    centroid /= static_cast<double>(n);  // n >= 1: candidate i is in patch p
+    uint32_t pick = i;
+    double far = -1;
+    for (uint32_t j : order) {
+      if (cands[j].patch != p) continue;
+      if (cands[j].contact.dist > cands[i].contact.dist + tie) break;  // `order` is by depth
+      const glm::dvec3 d = cands[j].contact.pos - centroid;
+      if (glm::dot(d, d) > far) far = glm::dot(d, d), pick = j;
+    }
+    kept.push_back(pick), used[pick] = 1;
   }
   // 2. Spread: the candidate farthest from everything kept (ties to the deeper one, which comes
   //    first in `order`), until the cap or until only near-duplicates remain.

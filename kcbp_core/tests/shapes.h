@@ -1,6 +1,7 @@
 // Meshes generated in code for the collision tests and benchmark: closed, outward-oriented
 // (right-hand rule), with known analytic shapes and chordal errors.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>

@@ -4,7 +4,8 @@
 //
 // Node volume of an internal node: its AABB intersected with the k half-spaces n_j . x <= d_j,
 // d_j = max of its children's (so bottom-up from one batched support search over the leaves),
-// stored both ways: offsets for slab tests, vertices (from clipping the AABB) for GJK supports.
+// stored as offsets for slab tests and, with MeshBvhOptions::inner_vertices, as vertices (from
+// clipping the AABB) for GJK supports.
 // A leaf keeps its k offsets too, but its GJK support runs over its own triangles' vertices:
 // that hull lies inside the leaf's k-CBP, is exact, and needs no clipping.
 #pragma once
@@ -24,7 +25,7 @@ constexpr uint32_t kInvalidNode = 0xffffffffu;
 struct BvhNode {
   uint32_t child[2] = {kInvalidNode, kInvalidNode};  // both kInvalidNode for a leaf
   uint32_t first = 0, count = 0;        // leaf: triangles leaf_triangles[first .. first + count)
-  uint32_t vert_first = 0, vert_count = 0;  // support points node_vertices[vert_first ..)
+  uint32_t vert_first = 0, vert_count = 0;  // support points node_vertices[vert_first ..); 0: none (no GJK)
   glm::vec3 center{0.f};                // mesh frame; centre of the node's AABB
   float radius = 0.f;                   // bounding sphere about center, rounded up
   bool leaf() const { return child[0] == kInvalidNode; }

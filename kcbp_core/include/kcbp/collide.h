@@ -49,6 +49,11 @@ struct MeshBvhOptions {
   // Added with the collision core (defaults keep older callers' behaviour well defined):
   NodeNormals normals = NodeNormals::kMeshKcbp;
   int refine_iterations = 0;  // volume-descent steps of build_kcbp for the mesh's normals (0: thesis method)
+  // Vertices of inner nodes' k-CBPs (the AABB clipped by the k planes) so GJK can test inner
+  // nodes too. Off by default: measured, the clipping costs ~10x the rest of the build and GJK
+  // on inner nodes loses to the slab tests on query time (bench_collide). Leaves always keep
+  // their triangles' vertices, so GJK runs on leaf pairs either way.
+  bool inner_vertices = false;
 };
 
 struct BvhStats {
@@ -76,7 +81,7 @@ struct Primitive {
 enum class NodeTest {
   kSphere,  // bounding spheres only
   kSlabs,   // + each node's bounding sphere against the other node's k slabs
-  kGjk,     // + GJK between the two k-CBPs (the default)
+  kGjk,     // + GJK between the two k-CBPs where both have support points (the default)
 };
 
 struct CollideOptions {

@@ -1,0 +1,256 @@
+// Contacts: depths and normals against analytic answers, cavities, bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+#include "kcbp/bvh.h"
+#include "kcbp/collide.h"
+#include "kcbp/error.h"
+#include "shapes.h"
+
+namespace kcbp {
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+// Sphere radius minus the distance of the farthest-in face point, over all faces of the mesh.
+double chordal_error(const TriMesh& m, double r) {
+  double e = 0;
+  for (const auto& t : m.triangles) {
+    const glm::dvec3 c = (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) / 3.0;
+    e = std::max(e, r - glm::length(c));
+  }
+  return e;
+}
+
+Pose at(glm::dvec3 t) {
+  Pose p;
+  p.translation = t;
+  return p;
+}
+
+const Contact& deepest(const CollideResult& r) { return r.contacts.front(); }
+
+TEST(Contacts, TessellatedSpheresGiveDepthAndNormalOfTheCentreLine) {
+  const TriMesh ma = test::icosphere(4, 1.0), mb = test::icosphere(4, 0.7);
+  const double tol = 2 * (chordal_error(ma, 1.0) + chordal_error(mb, 0.7));
+  const auto a = build_mesh_bvh(ma, {}), b = build_mesh_bvh(mb, {});
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 20; ++i) {
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    const double depth = 0.05 + 0.2 * i / 20.0;
+    CollideResult r;
+    ASSERT_GT(collide(*a, Pose{}, *b, at(dir * (1.7 - depth)), CollideOptions{}, r), 0);
+    EXPECT_TRUE(r.intersect);
+    EXPECT_NEAR(deepest(r).dist, -depth, tol) << "pose " << i;
+    EXPECT_GT(glm::dot(deepest(r).normal, dir), std::cos(1 * kDeg)) << "pose " << i;
+  }
+}
+
+TEST(Contacts, TessellatedSphereAgainstPrimitivesGivesAnalyticDepth) {
+  const TriMesh ma = test::icosphere(4, 1.0);
+  const double tol = 2 * chordal_error(ma, 1.0);
+  const auto a = build_mesh_bvh(ma, {});
+  const glm::dvec3 dir = glm::normalize(glm::dvec3(0.3, -0.5, 0.8));
+  // Each primitive placed so that its extent along `dir` (towards the sphere) is known: d_face.
+  struct P { Primitive p; double extent; };
+  std::vector<P> ps;
+  ps.push_back({{PrimitiveType::kSphere, {0.5, 0, 0}}, 0.5});
+  ps.push_back({{PrimitiveType::kEllipsoid, {0.5, 0.5, 0.5}}, 0.5});
+  for (const P& p : ps) {
+    CollideResult r;
+    const double depth = 0.1;
+    ASSERT_GT(collide(*a, Pose{}, p.p, at(dir * (1 + p.extent - depth)), CollideOptions{}, r), 0);
+    EXPECT_NEAR(deepest(r).dist, -depth, tol + 1e-3);
+    EXPECT_GT(glm::dot(deepest(r).normal, dir), std::cos(1 * kDeg));
+  }
+}
+
+TEST(Contacts, BoxOnTessellatedBoxGivesFourCornerContacts) {
+  const auto a = build_mesh_bvh(test::box({1, 1, 0.5}, 4), {});
+  Primitive box{PrimitiveType::kBox, {0.3, 0.2, 0.1}};
+  CollideResult r;
+  ASSERT_EQ(collide(*a, Pose{}, box, at({0.1, 0.2, 0.5 + 0.1 - 0.01}), CollideOptions{}, r), 4);
+  for (const Contact& c : r.contacts) {
+    EXPECT_NEAR(c.dist, -0.01, 1e-9);
+    EXPECT_GT(c.normal.z, std::cos(1 * kDeg));
+  }
+  // The four contacts span the box's bottom face.
+  double xmin = 1e9, xmax = -1e9;
+  for (const Contact& c : r.contacts) xmin = std::min(xmin, c.pos.x), xmax = std::max(xmax, c.pos.x);
+  EXPECT_NEAR(xmax - xmin, 0.6, 1e-6);
+}
+
+TEST(Contacts, MeshBoxOnMeshBoxGivesSpreadContactsAtTheRightDepth) {
+  const auto a = build_mesh_bvh(test::box({1, 1, 0.5}, 4), {}), b = build_mesh_bvh(test::box({0.3, 0.2, 0.1}, 2), {});
+  CollideResult r;
+  ASSERT_EQ(collide(*a, Pose{}, *b, at({0.05, 0.02, 0.5 + 0.1 - 0.01}), CollideOptions{}, r), 4);
+  for (const Contact& c : r.contacts) {
+    EXPECT_NEAR(c.dist, -0.01, 1e-9);
+    EXPECT_GT(c.normal.z, std::cos(1 * kDeg));
+  }
+}
+
+TEST(Contacts, CapsuleAndCylinderLyingOnABox) {
+  const auto a = build_mesh_bvh(test::box({1, 1, 0.5}, 2), {});
+  Pose lying = at({0, 0, 0.5 + 0.1 - 0.02});
+  lying.rotation = glm::dmat3({1, 0, 0}, {0, 0, 1}, {0, -1, 0});  // z axis along -y... axis now horizontal
+  CollideOptions o;
+  o.max_contacts = 2;
+  for (PrimitiveType t : {PrimitiveType::kCapsule, PrimitiveType::kCylinder}) {
+    CollideResult r;
+    ASSERT_EQ(collide(*a, Pose{}, Primitive{t, {0.1, 0.3, 0}}, lying, o, r), 2);
+    for (const Contact& c : r.contacts) {
+      EXPECT_NEAR(c.dist, -0.02, 1e-6);
+      EXPECT_GT(c.normal.z, std::cos(1 * kDeg));
+    }
+    EXPECT_NEAR(std::abs(r.contacts[0].pos.y - r.contacts[1].pos.y), 0.6, 1e-6);  // both ends of the axis
+  }
+}
+
+TEST(Contacts, MarginGivesPositiveDistances) {
+  const auto a = build_mesh_bvh(test::icosphere(3, 1.0), {}), b = build_mesh_bvh(test::icosphere(3, 0.5), {});
+  CollideOptions o;
+  o.margin = 0.1;
+  CollideResult r;
+  ASSERT_GT(collide(*a, Pose{}, *b, at({0, 0, 1.55}), o, r), 0);
+  EXPECT_FALSE(r.intersect);
+  EXPECT_GT(deepest(r).dist, 0.0);
+  EXPECT_LE(deepest(r).dist, 0.1);
+  EXPECT_NEAR(deepest(r).dist, 0.05, 0.02);
+  EXPECT_GT(deepest(r).normal.z, std::cos(5 * kDeg));
+  o.margin = 0.01;
+  EXPECT_EQ(collide(*a, Pose{}, *b, at({0, 0, 1.55}), o, r), 0);
+}
+
+TEST(Contacts, DepthChangesContinuouslyWithPose) {
+  const auto a = build_mesh_bvh(test::icosphere(4, 1.0), {}), b = build_mesh_bvh(test::box({0.3, 0.3, 0.3}, 3), {});
+  double prev = NAN;
+  for (int i = 0; i <= 100; ++i) {
+    CollideResult r;
+    collide(*a, Pose{}, *b, at({0.001 * i, 0, 1.25}), CollideOptions{}, r);
+    ASSERT_FALSE(r.contacts.empty());
+    if (!std::isnan(prev)) EXPECT_NEAR(deepest(r).dist, prev, 0.01) << "step " << i;
+    prev = deepest(r).dist;
+  }
+}
+
+// Cavities: contact only where the surfaces meet, never where only the hulls would.
+TEST(Cavities, SphereInsideBowlTouchesNothingUntilItReachesTheWall) {
+  const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.85, 16, 32), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.3), {});
+  CollideResult r;
+  EXPECT_EQ(collide(*bowl, Pose{}, *ball, at({0, 0, -0.4}), CollideOptions{}, r), 0);
+  EXPECT_FALSE(r.intersect);
+  ASSERT_GT(collide(*bowl, Pose{}, *ball, at({0, 0, -0.85 + 0.3 - 0.02}), CollideOptions{}, r), 0);
+  EXPECT_TRUE(r.intersect);
+  EXPECT_GT(deepest(r).normal.z, std::cos(3 * kDeg));  // from the bowl up into the ball
+  EXPECT_NEAR(deepest(r).dist, -0.02, 0.01);
+  Primitive sphere{PrimitiveType::kSphere, {0.3, 0, 0}};
+  EXPECT_EQ(collide(*bowl, Pose{}, sphere, at({0, 0, -0.4}), CollideOptions{}, r), 0);
+}
+
+TEST(Cavities, SphereInTorusHole) {
+  const auto t = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.5), {});
+  CollideResult r;
+  EXPECT_EQ(collide(*t, Pose{}, *ball, at({0.05, 0, 0}), CollideOptions{}, r), 0);
+  EXPECT_FALSE(r.intersect);
+  EXPECT_EQ(collide(*t, Pose{}, Primitive{PrimitiveType::kSphere, {0.5, 0, 0}}, at({0.05, 0, 0}), CollideOptions{}, r), 0);
+  EXPECT_GT(collide(*t, Pose{}, *ball, at({0.2, 0, 0}), CollideOptions{}, r), 0);  // now it reaches the tube
+}
+
+TEST(Cavities, PegInItsHole) {
+  const char* dir = std::getenv("KCBP_MODELS");
+  const std::string m = std::string(dir ? dir : "models") + "/meshes/";
+  const auto hole = build_mesh_bvh(read_mesh(m + "factory_round_hole_8mm.obj"), {});
+  const auto peg = build_mesh_bvh(read_mesh(m + "factory_round_peg_8mm.obj"), {});
+  CollideResult r;
+  EXPECT_EQ(collide(*hole, Pose{}, *peg, Pose{}, CollideOptions{}, r), 0);  // as shipped: inserted with clearance
+  EXPECT_FALSE(r.intersect);
+  EXPECT_GT(collide(*hole, Pose{}, *peg, at({0.002, 0, 0}), CollideOptions{}, r), 0);  // pushed into the wall
+}
+
+TEST(BadInput, DegenerateSoupOpenAndOneTriangleMeshesGiveFiniteContacts) {
+  TriMesh soup;
+  soup.name = "soup";
+  // A triangle soup: every triangle has its own vertices; plus a zero-area and a repeated triangle.
+  const TriMesh ico = test::icosphere(2, 1.0);
+  for (size_t t = 0; t < ico.triangles.size(); t += 2) {  // every other face: open
+    const uint32_t base = static_cast<uint32_t>(soup.vertices.size());
+    for (uint32_t v : ico.triangles[t]) soup.vertices.push_back(ico.vertices[v]);
+    soup.triangles.push_back({base, base + 1, base + 2});
+    soup.triangles.push_back({base, base + 1, base + 2});  // duplicate face (non-manifold)
+    soup.triangles.push_back({base, base, base + 1});      // zero area
+  }
+  TriMesh one;
+  one.name = "one";
+  one.vertices = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}};
+  one.triangles = {{0, 1, 2}};
+  const auto a = build_mesh_bvh(soup, {}), b = build_mesh_bvh(one, {});
+  EXPECT_EQ(bvh_stats(*b).nodes, 1);
+  int hits = 0;
+  for (int i = 0; i < 50; ++i) {
+    CollideResult r;
+    CollideOptions o;
+    o.margin = 0.05;
+    collide(*a, Pose{}, *b, at({0, 0, -1.2 + 0.05 * i}), o, r);
+    hits += r.intersect;
+    for (const Contact& c : r.contacts) {
+      EXPECT_TRUE(std::isfinite(c.dist) && std::isfinite(c.pos.x) && std::isfinite(c.normal.x));
+      EXPECT_NEAR(glm::length(c.normal), 1.0, 1e-9);
+    }
+    collide(*a, Pose{}, Primitive{PrimitiveType::kBox, {0.2, 0.2, 0.2}}, at({0, 0, -1.2 + 0.05 * i}), o, r);
+    for (const Contact& c : r.contacts) EXPECT_TRUE(std::isfinite(c.dist) && std::isfinite(c.normal.x));
+  }
+  EXPECT_GT(hits, 5);
+}
+
+TEST(BadInput, NanPoseThrowsAndLeavesNoContacts) {
+  const auto a = build_mesh_bvh(test::icosphere(2, 1.0), {});
+  CollideResult r;
+  collide(*a, Pose{}, *a, at({0.5, 0, 0}), CollideOptions{}, r);
+  ASSERT_FALSE(r.contacts.empty());
+  EXPECT_THROW(collide(*a, Pose{}, *a, at({NAN, 0, 0}), CollideOptions{}, r), InputError);
+  EXPECT_TRUE(r.contacts.empty());
+  EXPECT_FALSE(r.intersect);
+  EXPECT_THROW(collide(*a, at({0, INFINITY, 0}), Primitive{PrimitiveType::kSphere, {1, 0, 0}}, Pose{}, CollideOptions{}, r), InputError);
+  EXPECT_TRUE(r.contacts.empty());
+}
+
+TEST(BadInput, UnusableMeshesAndOptionsThrow) {
+  TriMesh empty;
+  empty.name = "empty.obj";
+  empty.vertices = {{0, 0, 0}};
+  EXPECT_THROW(build_mesh_bvh(empty, {}), InputError);
+  TriMesh nan = test::icosphere(1);
+  nan.vertices[3].y = NAN;
+  EXPECT_THROW(build_mesh_bvh(nan, {}), InputError);
+  TriMesh bad_index = test::icosphere(1);
+  bad_index.triangles[0][1] = 9999;
+  EXPECT_THROW(build_mesh_bvh(bad_index, {}), InputError);
+  MeshBvhOptions k3;
+  k3.k = 3;
+  EXPECT_THROW(build_mesh_bvh(test::icosphere(1), k3), InputError);
+  const auto a = build_mesh_bvh(test::icosphere(1), {});
+  CollideOptions zero;
+  zero.max_contacts = 0;
+  CollideResult r;
+  EXPECT_THROW(collide(*a, Pose{}, *a, Pose{}, zero, r), InputError);
+  EXPECT_THROW(collide(*a, Pose{}, Primitive{PrimitiveType::kBox, {1, -1, 1}}, Pose{}, CollideOptions{}, r), InputError);
+}
+
+TEST(Pose, FromMujocoReadsRowMajorMatrices) {
+  const double xpos[3] = {1, 2, 3}, xmat[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};  // 90 degrees about z
+  const Pose p = Pose::from_mujoco(xpos, xmat);
+  const glm::dvec3 x = p.rotation * glm::dvec3(1, 0, 0) + p.translation;
+  EXPECT_NEAR(x.x, 1, 1e-15);
+  EXPECT_NEAR(x.y, 3, 1e-15);
+  EXPECT_NEAR(x.z, 3, 1e-15);
+}
+
+}  // namespace
+}  // namespace kcbp
