@@ -24,7 +24,7 @@ std::string GeomLabel(const mjModel* m, int g) {
   const char* name = m->names + m->name_geomadr[g];
   std::string label = name[0] ? "geom '" + std::string(name) + "'" : "geom #" + std::to_string(g);
   int mesh = m->geom_dataid[g];
-  if (m->geom_type[g] == mjGEOM_MESH && mesh >= 0) {
+  if ((m->geom_type[g] == mjGEOM_MESH || m->geom_type[g] == mjGEOM_SDF) && mesh >= 0) {
     label += " (mesh '" + std::string(m->names + m->name_meshadr[mesh]) + "')";
   }
   return label;
@@ -167,6 +167,7 @@ bool Verbose(const Plan& plan) {
 }
 
 std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan, std::string* error) {
+  bool plan_verbose = Verbose(plan);
   auto start = std::chrono::steady_clock::now();
   auto build = std::make_shared<ModelBuild>();
   build->slot = slot;
@@ -208,6 +209,7 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
   build->is_kcbp = std::move(plan.is_kcbp);
   build->geom_instance = std::move(plan.geom_instance);
   build->geom_build_instance = std::move(plan.geom_build_instance);
+  build->verbose = plan_verbose;
   build->build_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return build;
@@ -265,6 +267,10 @@ class Registry {
 };
 
 }  // namespace
+
+ModelBuild::~ModelBuild() {
+  if (verbose) std::fprintf(stderr, "kcbp.collision: freed %d mesh BVH(s)\n", meshes_built);
+}
 
 std::shared_ptr<const ModelBuild> AcquireModelBuild(const mjModel* m, int slot, std::string* error) {
   return Registry::Get().Acquire(m, slot, error);

@@ -27,6 +27,8 @@ struct ModelBuild {
   int meshes_built = 0;                        // distinct (mesh, build settings) pairs
   int64_t triangles_built = 0;
   double build_ms = 0;
+  bool verbose = false;                        // log its freeing too (config verbose or KCBP_VERBOSE)
+  ~ModelBuild();
 };
 
 // Finds the build for `m` (made by an earlier mjData of this or an identical model) or makes it.

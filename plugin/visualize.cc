@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <set>
 #include <utility>
 #include <vector>
@@ -10,6 +11,8 @@
 #include <mujoco/mujoco.h>
 
 #include "kcbp/bvh.h"
+#include "kcbp/halfspace.h"
+#include "kcbp/polytope.h"
 
 namespace kcbp::plugin {
 namespace {
@@ -36,34 +39,22 @@ bool AddLine(mjvScene* scn, const mjtNum* xpos, const mjtNum* xmat, const glm::v
   return true;
 }
 
-// Edges of an internal node's k-CBP: its stored vertices that lie on plane j form face j
-// (ordered by angle about their centroid); each edge is drawn once.
-std::set<std::pair<uint32_t, uint32_t>> PolytopeEdges(const MeshBvh& bvh, uint32_t node) {
+// Edges of an internal node's k-CBP, rebuilt for drawing from its k offsets (the BVH stores
+// only the offsets for internal nodes) by kcbp's own half-space intersection. Each edge once.
+std::set<std::pair<uint32_t, uint32_t>> PolytopeEdges(const MeshBvh& bvh, uint32_t node, Polytope* out) {
   const BvhNode& n = bvh.nodes[node];
   const float* d = bvh.node_offsets(node);
-  // Offsets are rounded up for conservative culling: accept vertices within that slack.
-  float tol = 1e-3f * std::max(n.radius, 1e-9f) + static_cast<float>(bvh.cull_slop);
+  out->normals = bvh.normals;
+  out->offsets.assign(d, d + bvh.k());
   std::set<std::pair<uint32_t, uint32_t>> edges;
-  for (int j = 0; j < bvh.k(); ++j) {
-    const glm::vec3& nj = bvh.normals_f[j];
-    std::vector<uint32_t> face;
-    glm::vec3 centroid(0.f);
-    for (uint32_t v = n.vert_first; v < n.vert_first + n.vert_count; ++v) {
-      if (std::fabs(glm::dot(nj, bvh.node_vertices[v]) - d[j]) <= tol) {
-        face.push_back(v);
-        centroid += bvh.node_vertices[v];
-      }
-    }
-    if (face.size() < 3) continue;
-    centroid /= static_cast<float>(face.size());
-    glm::vec3 u = glm::normalize(bvh.node_vertices[face[0]] - centroid + glm::vec3(1e-12f));
-    glm::vec3 w = glm::cross(nj, u);
-    std::sort(face.begin(), face.end(), [&](uint32_t a, uint32_t b) {
-      glm::vec3 pa = bvh.node_vertices[a] - centroid, pb = bvh.node_vertices[b] - centroid;
-      return std::atan2(glm::dot(pa, w), glm::dot(pa, u)) < std::atan2(glm::dot(pb, w), glm::dot(pb, u));
-    });
-    for (size_t i = 0; i < face.size(); ++i) {
-      uint32_t a = face[i], b = face[(i + 1) % face.size()];
+  try {
+    intersect_halfspaces(*out, glm::dvec3(n.center));
+  } catch (const std::exception&) {
+    return edges;  // the AABB centre lies outside this node's k-CBP: nothing is drawn for it
+  }
+  for (const PolytopeFace& f : out->faces) {
+    for (size_t i = 0; i < f.vertices.size(); ++i) {
+      uint32_t a = f.vertices[i], b = f.vertices[(i + 1) % f.vertices.size()];
       edges.insert({std::min(a, b), std::max(a, b)});
     }
   }
@@ -99,8 +90,10 @@ void DrawBvhNodes(const MeshBvh& bvh, const mjtNum* xpos, const mjtNum* xmat, in
       }
       continue;
     }
-    for (const auto& [a, b] : PolytopeEdges(bvh, node)) {
-      if (!AddLine(scn, xpos, xmat, bvh.node_vertices[a], bvh.node_vertices[b], kNodeRgba, geom_id)) return;
+    Polytope poly;
+    for (const auto& [a, b] : PolytopeEdges(bvh, node, &poly)) {
+      if (!AddLine(scn, xpos, xmat, glm::vec3(poly.vertices[a]), glm::vec3(poly.vertices[b]), kNodeRgba, geom_id))
+        return;
     }
   }
 }

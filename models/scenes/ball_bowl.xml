@@ -20,7 +20,8 @@
       <plugin instance="kcbp"/>
     </geom>
     <body name="ball" pos="0.01 0.005 0.15">
-      <freejoint/>
+      <!-- damped so that it settles within a second instead of rolling to and fro for minutes -->
+      <joint type="free" damping="0.01"/>
       <geom name="ball" type="sphere" size="0.02" mass="0.05" rgba="0.8 0.3 0.3 1"/>
     </body>
   </worldbody>

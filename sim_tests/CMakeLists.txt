@@ -1,0 +1,24 @@
+# Scene tests: MuJoCo models from models/scenes, stepped and checked against geometric answers.
+add_library(kcbp_scene_support STATIC scene_variants.cc reference.cc)
+target_include_directories(kcbp_scene_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kcbp_scene_support PUBLIC kcbp_mujoco)
+target_compile_definitions(kcbp_scene_support PRIVATE
+  KCBP_DEFAULT_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}" KCBP_DEFAULT_MODELS="${PROJECT_SOURCE_DIR}/models")
+
+if(KCBP_BUILD_TESTS)
+  foreach(t cavities assembly config contacts lifecycle)
+    kcbp_test(sim_test_${t} test_${t}.cc fixture.cc LIBS kcbp_scene_support GTest::gtest)
+    set_target_properties(sim_test_${t} PROPERTIES BUILD_RPATH ${KCBP_MUJOCO_DIR})
+    add_dependencies(sim_test_${t} kcbp_collision)
+  endforeach()
+  kcbp_test(sim_test_dispatch test_dispatch.cc LIBS kcbp_scene_support)
+  set_target_properties(sim_test_dispatch PROPERTIES BUILD_RPATH ${KCBP_MUJOCO_DIR})
+  add_dependencies(sim_test_dispatch kcbp_collision)
+endif()
+
+# Step and compile time per scene: kcbp vs MuJoCo's hull vs MuJoCo's octree SDF vs convex
+# decomposition, printed as ratios in one run (make bench).
+add_executable(kcbp_bench_scenes bench_scenes.cc)
+target_link_libraries(kcbp_bench_scenes PRIVATE kcbp_scene_support)
+set_target_properties(kcbp_bench_scenes PROPERTIES BUILD_RPATH ${KCBP_MUJOCO_DIR})
+add_dependencies(kcbp_bench_scenes kcbp_collision)

@@ -1,0 +1,112 @@
+// Step time per scene with kcbp, with MuJoCo's hull collision, with MuJoCo's octree SDF
+// (type="sdf") and, where object_sim ships one, with the convex decomposition; and compile time
+// with and without kcbp. Prints one table and the ratios the issue targets.
+//
+// usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "scene_variants.h"
+
+namespace kcbp::sim {
+namespace {
+
+struct Timing {
+  bool ok = false;
+  double compile_ms = 0, step_us = 0;
+  int ncon = 0;
+  std::string error;
+};
+
+// Warm up into contact (the first `settle` seconds), then time `steps` steps.
+Timing Measure(const std::string& path, Variant variant, bool decomposition, double settle, int steps) {
+  Timing t;
+  double compile_s = 0;
+  ModelPtr m = LoadScene(path, decomposition ? Variant::kKcbp : variant, &t.error, &compile_s);
+  if (!m) return t;
+  t.compile_ms = 1e3 * compile_s;
+  DataPtr d(mj_makeData(m.get()));
+  while (d->time < settle) mj_step(m.get(), d.get());
+  auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) mj_step(m.get(), d.get());
+  t.step_us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
+  t.ncon = d->ncon;
+  t.ok = true;
+  return t;
+}
+
+struct Scene {
+  const char* file;
+  const char* decomposition;  // nullptr: object_sim ships none
+  double settle;              // seconds until the objects are in contact
+};
+
+}  // namespace
+}  // namespace kcbp::sim
+
+int main(int argc, char** argv) {
+  using namespace kcbp::sim;
+  int steps = 500;
+  bool quick = false;
+  std::vector<Scene> scenes = {
+      {"ball_torus.xml", nullptr, 0.5},        {"ball_bowl.xml", "ball_bowl_decomposition.xml", 0.5},
+      {"mug_peg.xml", "mug_peg_decomposition.xml", 0.5}, {"peg_in_hole.xml", nullptr, 0.3},
+      {"bowl_stack.xml", nullptr, 0.5},        {"nut_bolt.xml", nullptr, 0.05},
+  };
+  std::vector<Scene> chosen;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else
+      for (const Scene& s : scenes) if (!std::strcmp(s.file, argv[i])) chosen.push_back(s);
+  }
+  if (!chosen.empty()) scenes = chosen;
+  if (quick) steps = std::max(20, steps / 10);
+  LoadKcbpPlugin();
+
+  std::printf("%-18s %-14s %11s %11s %6s\n", "scene", "variant", "compile_ms", "step_us", "ncon");
+  std::vector<std::string> ratios;
+  for (const Scene& s : scenes) {
+    std::string path = ScenePath(s.file);
+    // kcbp first: its build cache must not be warm from another variant's compile.
+    Timing kcbp = Measure(path, Variant::kKcbp, false, s.settle, steps);
+    Timing hull = Measure(path, Variant::kHull, false, s.settle, steps);
+    Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5));
+    Timing dec;
+    if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
+    auto row = [&](const char* name, const Timing& t) {
+      if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d\n", s.file, name, t.compile_ms, t.step_us, t.ncon);
+      else std::printf("%-18s %-14s failed: %s\n", s.file, name, t.error.c_str());
+    };
+    row("kcbp", kcbp);
+    row("hull", hull);
+    row("sdf", sdf);
+    if (s.decomposition) row("decomposition", dec);
+    if (kcbp.ok && hull.ok) {
+      char line[256];
+      std::snprintf(line, sizeof line, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull %5.2fx", s.file,
+                    kcbp.step_us / hull.step_us, kcbp.compile_ms / hull.compile_ms);
+      std::string r = line;
+      if (sdf.ok) {
+        std::snprintf(line, sizeof line, "  step sdf/kcbp %6.1fx  compile sdf/kcbp %5.2fx", sdf.step_us / kcbp.step_us,
+                      sdf.compile_ms / kcbp.compile_ms);
+        r += line;
+      }
+      if (dec.ok) {
+        std::snprintf(line, sizeof line, "  step decomposition/kcbp %5.2fx", dec.step_us / kcbp.step_us);
+        r += line;
+      }
+      ratios.push_back(r);
+    }
+    std::fflush(stdout);
+  }
+  std::printf("\nratios (targets: step kcbp/hull <= 3, sdf/kcbp >= 10, compile kcbp/hull <= 1.5)\n");
+  for (const auto& r : ratios) std::printf("%s\n", r.c_str());
+  return 0;
+}

@@ -1,0 +1,118 @@
+#include "scene_variants.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace kcbp::sim {
+namespace {
+
+struct SpecDeleter { void operator()(mjSpec* s) const { mj_deleteSpec(s); } };
+using SpecPtr = std::unique_ptr<mjSpec, SpecDeleter>;
+
+bool IsKcbpInstance(mjsElement* plugin_element) {
+  mjsPlugin* p = mjs_asPlugin(plugin_element);
+  return p && p->plugin_name && std::strcmp(mjs_getString(p->plugin_name), "kcbp.collision") == 0;
+}
+
+// Removes kcbp from the spec; with to_sdf, its mesh geoms become MuJoCo SDF geoms.
+void StripKcbp(mjSpec* spec, bool to_sdf) {
+  std::vector<std::string> kcbp_instances;
+  for (mjsElement* e = mjs_firstElement(spec, mjOBJ_PLUGIN); e; e = mjs_nextElement(spec, e)) {
+    if (IsKcbpInstance(e)) kcbp_instances.push_back(mjs_getString(mjs_getName(e)));
+  }
+  for (mjsElement* e = mjs_firstElement(spec, mjOBJ_GEOM); e; e = mjs_nextElement(spec, e)) {
+    mjsGeom* g = mjs_asGeom(e);
+    if (!g->plugin.active) continue;
+    std::string name = g->plugin.name ? mjs_getString(g->plugin.name) : "";
+    bool ours = false;
+    for (const auto& n : kcbp_instances) ours = ours || n == name;
+    if (!ours) continue;
+    g->plugin.active = 0;
+    mjs_setString(g->plugin.name, "");
+    if (to_sdf && g->type == mjGEOM_MESH) g->type = mjGEOM_SDF;
+  }
+  std::vector<mjsElement*> doomed;
+  for (mjsElement* e = mjs_firstElement(spec, mjOBJ_PLUGIN); e; e = mjs_nextElement(spec, e)) {
+    if (IsKcbpInstance(e)) doomed.push_back(e);
+  }
+  for (mjsElement* e : doomed) mjs_delete(spec, e);
+}
+
+ModelPtr Compile(mjSpec* spec, std::string* error, double* compile_seconds) {
+  auto start = std::chrono::steady_clock::now();
+  mjModel* m = mj_compile(spec, nullptr);
+  if (compile_seconds) {
+    *compile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  if (!m && error) *error = mjs_getError(spec);
+  return ModelPtr(m);
+}
+
+}  // namespace
+
+const char* VariantName(Variant v) {
+  switch (v) {
+    case Variant::kKcbp: return "kcbp";
+    case Variant::kHull: return "hull";
+    case Variant::kSdf: return "sdf";
+  }
+  return "?";
+}
+
+std::string ModelsDir() {
+  const char* env = std::getenv("KCBP_MODELS");
+  if (env && env[0]) return env;
+#ifdef KCBP_DEFAULT_MODELS
+  return KCBP_DEFAULT_MODELS;
+#else
+  return "models";
+#endif
+}
+
+std::string ScenePath(const std::string& file) { return ModelsDir() + "/scenes/" + file; }
+
+ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error, double* compile_seconds) {
+  char err[1024] = "";
+  SpecPtr spec(mj_parseXML(path.c_str(), nullptr, err, sizeof err));
+  if (!spec) {
+    if (error) *error = err;
+    return nullptr;
+  }
+  if (variant != Variant::kKcbp) StripKcbp(spec.get(), variant == Variant::kSdf);
+  return Compile(spec.get(), error, compile_seconds);
+}
+
+ModelPtr LoadXmlString(const std::string& xml, std::string* error) {
+  char err[1024] = "";
+  SpecPtr spec(mj_parseXMLString(xml.c_str(), nullptr, err, sizeof err));
+  if (!spec) {
+    if (error) *error = err;
+    return nullptr;
+  }
+  return Compile(spec.get(), error, nullptr);
+}
+
+}  // namespace kcbp::sim
+
+#include <mutex>
+
+namespace kcbp::sim {
+
+std::string PluginPath() {
+  const char* env = std::getenv("KCBP_PLUGIN_DIR");
+  std::string dir = env && env[0] ? env : "";
+#ifdef KCBP_DEFAULT_PLUGIN_DIR
+  if (dir.empty()) dir = KCBP_DEFAULT_PLUGIN_DIR;
+#endif
+  if (dir.empty()) dir = "build/lib";
+  return dir + "/libkcbp_collision.so";
+}
+
+void LoadKcbpPlugin() {
+  static std::once_flag once;
+  std::call_once(once, [] { mj_loadPluginLibrary(PluginPath().c_str()); });
+}
+
+}  // namespace kcbp::sim

@@ -1,0 +1,37 @@
+// Loading a scene of models/scenes/ in the forms the tests and the benchmark compare:
+// as written (kcbp), with every kcbp.collision use removed (MuJoCo's hull collision), and with
+// kcbp's mesh geoms turned into type="sdf" (MuJoCo's own octree SDF collision).
+#pragma once
+#include <memory>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+namespace kcbp::sim {
+
+enum class Variant { kKcbp, kHull, kSdf };
+const char* VariantName(Variant v);
+
+struct ModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
+struct DataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// models/ of this checkout: $KCBP_MODELS, else the path compiled in.
+std::string ModelsDir();
+std::string ScenePath(const std::string& file);  // models/scenes/<file>
+
+// Parses `path`, rewrites it for `variant` and compiles it. Null with *error set on failure;
+// *compile_seconds (when given) gets the time of mj_compile alone.
+ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error,
+                   double* compile_seconds = nullptr);
+// Compiles inline MJCF (no files needed: builtin meshes only).
+ModelPtr LoadXmlString(const std::string& xml, std::string* error);
+
+}  // namespace kcbp::sim
+
+namespace kcbp::sim {
+// $KCBP_PLUGIN_DIR/libkcbp_collision.so (else the build's lib/), loaded once per process.
+std::string PluginPath();
+void LoadKcbpPlugin();
+}  // namespace kcbp::sim

@@ -1,0 +1,95 @@
+// Assembly-like scenes: a peg through its hole, a nut on its bolt's thread, nested bowls.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "fixture.h"
+
+namespace kcbp::sim {
+namespace {
+
+using AssemblyTest = MujocoTest;
+
+// The peg's file spans z in [0, 0.05]: its body z is its bottom. The block is 8.992 mm tall.
+constexpr double kBlockHeight = 0.008992;
+
+TEST_F(AssemblyTest, PegSlidesThroughHoleToTheFloor) {
+  ModelPtr m = Scene("peg_in_hole.xml");
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 1.0);
+  const mjtNum* peg = BodyPos(m.get(), d.get(), "peg");
+  // Inserted the block's full depth: the bottom on the floor, within 1 mm.
+  EXPECT_NEAR(peg[2], 0.0, 1e-3);
+  EXPECT_NEAR(std::hypot(peg[0], peg[1]), 0.0, 1e-3);
+}
+
+TEST_F(AssemblyTest, HullKeepsPegOnTopOfBlock) {
+  ModelPtr m = Scene("peg_in_hole.xml", Variant::kHull);
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 1.0);
+  EXPECT_GT(BodyPos(m.get(), d.get(), "peg")[2], kBlockHeight - 1e-3);
+}
+
+// The nut starts threaded, five pitches above its file position: the thread must hold it (it may
+// settle onto the flanks by the thread's clearance, well under 1 mm) and keep it on the axis.
+TEST_F(AssemblyTest, NutStaysOnBoltThread) {
+  ModelPtr m = Scene("nut_bolt.xml");
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  const double z0 = BodyPos(m.get(), d.get(), "nut")[2];
+  Run(m.get(), d.get(), 0.3);
+  const mjtNum* nut = BodyPos(m.get(), d.get(), "nut");
+  EXPECT_NEAR(nut[2], z0, 1e-3);
+  EXPECT_LT(std::hypot(nut[0], nut[1]), 1e-3);
+}
+
+TEST_F(AssemblyTest, HullThrowsNutOffBolt) {
+  ModelPtr m = Scene("nut_bolt.xml", Variant::kHull);
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  const double z0 = BodyPos(m.get(), d.get(), "nut")[2];
+  Run(m.get(), d.get(), 0.5);
+  const mjtNum* nut = BodyPos(m.get(), d.get(), "nut");
+  // The hulls overlap at the start: the nut is pushed off its thread (up or sideways).
+  EXPECT_GT(std::fabs(nut[2] - z0) + std::hypot(nut[0], nut[1]), 2e-3);
+}
+
+// Three bowls nest: each sits less than half a bowl height (0.0766) above the one below (the
+// upper bowl's foot ring rests on the lower one's inner wall, about 0.03 up) and never inside it
+// (positive rise); the hull stacks them a full height apart.
+void BowlRises(const mjModel* m, const mjData* d, double rise[2]) {
+  for (int i = 0; i < 2; ++i) {
+    std::string lower = "bowl" + std::to_string(i), upper = "bowl" + std::to_string(i + 1);
+    rise[i] = BodyPos(m, d, upper.c_str())[2] - BodyPos(m, d, lower.c_str())[2];
+  }
+}
+
+TEST_F(AssemblyTest, BowlsNest) {
+  ModelPtr m = Scene("bowl_stack.xml");
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 2.0);
+  double rise[2];
+  BowlRises(m.get(), d.get(), rise);
+  for (double r : rise) {
+    EXPECT_GT(r, 0.0);
+    EXPECT_LT(r, 0.0766 / 2);
+  }
+}
+
+TEST_F(AssemblyTest, HullStacksBowlsRimOnRim) {
+  ModelPtr m = Scene("bowl_stack.xml", Variant::kHull);
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 2.0);
+  double rise[2];
+  BowlRises(m.get(), d.get(), rise);
+  EXPECT_GT(std::max(rise[0], rise[1]), 0.0766 / 2);
+}
+
+}  // namespace
+}  // namespace kcbp::sim

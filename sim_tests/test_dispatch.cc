@@ -1,0 +1,74 @@
+// Models without kcbp must step bit-identically whether or not the plugin is loaded: kcbp
+// replaces process-global collision-table entries and has to hand every pair it does not own to
+// MuJoCo's own function. Its own program, since the plugin must not be loaded at the start.
+//
+// Not covered, because it does differ: mj_geomDistance picks its nativeccd path by comparing the
+// table entry with mjc_Convex, so with kcbp loaded it takes the collision-function path for
+// mesh pairs (plugin/README.md, "Known limitations").
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "scene_variants.h"
+
+namespace kcbp::sim {
+namespace {
+
+// Mesh-mesh, sphere-, capsule-, ellipsoid-, cylinder- and box-mesh pairs, all plain MuJoCo.
+constexpr char kPlainXml[] = R"(<mujoco>
+  <asset>
+    <mesh name="torus" builtin="supertorus" params="24 0.4 1 1" scale="0.1 0.1 0.1"/>
+    <mesh name="ball" builtin="sphere" params="2" scale="0.05 0.05 0.05"/>
+  </asset>
+  <worldbody>
+    <geom type="plane" size="2 2 0.1"/>
+    <geom name="torus" type="mesh" mesh="torus" pos="0 0 0.04"/>
+    <body pos="0.01 0 0.2"><freejoint/><geom type="mesh" mesh="ball"/></body>
+    <body pos="0.1 0 0.3"><freejoint/><geom type="sphere" size="0.03"/></body>
+    <body pos="-0.1 0 0.3" euler="0 1 0"><freejoint/><geom type="capsule" size="0.02 0.04"/></body>
+    <body pos="0 0.1 0.3"><freejoint/><geom type="ellipsoid" size="0.03 0.02 0.04"/></body>
+    <body pos="0 -0.1 0.3" euler="1 0 0"><freejoint/><geom type="cylinder" size="0.02 0.03"/></body>
+    <body pos="0.07 0.07 0.4" euler="0.3 0.2 0.1"><freejoint/><geom type="box" size="0.02 0.03 0.02"/></body>
+  </worldbody>
+</mujoco>)";
+
+struct Result {
+  std::vector<mjtNum> qpos;
+  std::vector<mjtNum> contact_dist;  // every contact's distance, in order
+  int contacts = 0;
+};
+
+Result Simulate() {
+  std::string error;
+  ModelPtr m = LoadXmlString(kPlainXml, &error);
+  EXPECT_TRUE(m) << error;
+  Result r;
+  if (!m) return r;
+  DataPtr d(mj_makeData(m.get()));
+  for (int i = 0; i < 500; ++i) {
+    mj_step(m.get(), d.get());
+    r.qpos.insert(r.qpos.end(), d->qpos, d->qpos + m->nq);
+    r.contacts += d->ncon;
+    for (int c = 0; c < d->ncon; ++c) r.contact_dist.push_back(d->contact[c].dist);
+  }
+  return r;
+}
+
+TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
+  Result before = Simulate();
+  ASSERT_GT(before.contacts, 0);
+  LoadKcbpPlugin();
+  ASSERT_NE(mjp_getPlugin("kcbp.collision", nullptr), nullptr);
+  Result after = Simulate();
+  ASSERT_EQ(before.qpos.size(), after.qpos.size());
+  EXPECT_EQ(std::memcmp(before.qpos.data(), after.qpos.data(), before.qpos.size() * sizeof(mjtNum)), 0);
+  ASSERT_EQ(before.contact_dist.size(), after.contact_dist.size());
+  EXPECT_EQ(std::memcmp(before.contact_dist.data(), after.contact_dist.data(),
+                        before.contact_dist.size() * sizeof(mjtNum)), 0);
+  EXPECT_EQ(before.contacts, after.contacts);
+}
+
+}  // namespace
+}  // namespace kcbp::sim

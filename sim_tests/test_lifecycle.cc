@@ -1,0 +1,141 @@
+// One build per model shared by every mjData; mj_copyData, mj_resetData, several models, the
+// thread pool and loading the library twice give the same trajectories as the plain path.
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fixture.h"
+#include "inline_models.h"
+
+namespace kcbp::sim {
+namespace {
+
+using LifecycleTest = MujocoTest;
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+std::vector<mjtNum> Trajectory(const mjModel* m, mjData* d, int steps) {
+  std::vector<mjtNum> out;
+  for (int i = 0; i < steps; ++i) {
+    mj_step(m, d);
+    out.insert(out.end(), d->qpos, d->qpos + m->nq);
+  }
+  return out;
+}
+
+bool BitIdentical(const std::vector<mjtNum>& a, const std::vector<mjtNum>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(mjtNum)) == 0;
+}
+
+// Each test uses its own k so that no build cached by an earlier test is found.
+std::string UniqueK(int k) { return "<config key=\"k\" value=\"" + std::to_string(k) + "\"/>"; }
+
+TEST_F(LifecycleTest, CompileAndManyDataShareOneBuild) {
+  setenv("KCBP_VERBOSE", "1", 1);
+  testing::internal::CaptureStderr();
+  {
+    std::string error;
+    ModelPtr m = LoadXmlString(TorusBallXml(UniqueK(17)), &error);
+    ASSERT_TRUE(m) << error;
+    DataPtr d1(mj_makeData(m.get())), d2(mj_makeData(m.get())), d3(mj_makeData(m.get()));
+    DataPtr copy(mj_copyData(nullptr, m.get(), d1.get()));
+  }
+  std::string log = testing::internal::GetCapturedStderr();
+  unsetenv("KCBP_VERBOSE");
+  // The torus and the ball: two meshes, built once for compile, four mjData and a copy.
+  EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), 1) << log;
+}
+
+TEST_F(LifecycleTest, BuildIsFreedOnceTheNextModelIsReleased) {
+  std::string error;
+  {
+    // Quietly replaces whatever an earlier test left cached (this build logs nothing itself).
+    ModelPtr quiet = LoadXmlString(TorusBallXml(UniqueK(20)), &error);
+    ASSERT_TRUE(quiet) << error;
+  }
+  setenv("KCBP_VERBOSE", "1", 1);
+  testing::internal::CaptureStderr();
+  {
+    ModelPtr a = LoadXmlString(TorusBallXml(UniqueK(18)), &error);
+    ASSERT_TRUE(a) << error;
+    DataPtr d(mj_makeData(a.get()));
+  }
+  std::string after_a = testing::internal::GetCapturedStderr();
+  testing::internal::CaptureStderr();
+  {
+    ModelPtr b = LoadXmlString(TorusBallXml(UniqueK(19)), &error);
+    ASSERT_TRUE(b) << error;
+  }
+  std::string after_b = testing::internal::GetCapturedStderr();
+  unsetenv("KCBP_VERBOSE");
+  // A's build outlives its last mjData only until B's is released (the compile-to-first-mjData bridge).
+  EXPECT_EQ(Count(after_a, "freed"), 0) << after_a;
+  EXPECT_EQ(Count(after_b, "freed 2 mesh BVH(s)"), 1) << after_b;
+}
+
+TEST_F(LifecycleTest, CopyDataContinuesIdentically) {
+  std::string error;
+  ModelPtr m = LoadXmlString(TorusBallXml(), &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  Trajectory(m.get(), d.get(), 150);
+  DataPtr copy(mj_copyData(nullptr, m.get(), d.get()));
+  EXPECT_TRUE(BitIdentical(Trajectory(m.get(), d.get(), 150), Trajectory(m.get(), copy.get(), 150)));
+}
+
+TEST_F(LifecycleTest, ResetDataReplaysIdentically) {
+  std::string error;
+  ModelPtr m = LoadXmlString(TorusBallXml(), &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr fresh(mj_makeData(m.get())), reused(mj_makeData(m.get()));
+  std::vector<mjtNum> first = Trajectory(m.get(), fresh.get(), 200);
+  Trajectory(m.get(), reused.get(), 77);
+  mj_resetData(m.get(), reused.get());
+  EXPECT_TRUE(BitIdentical(first, Trajectory(m.get(), reused.get(), 200)));
+}
+
+TEST_F(LifecycleTest, TwoModelsInterleavedMatchEachAlone) {
+  ModelPtr a = Scene("ball_torus.xml"), b = Scene("bowl_stack.xml");
+  ASSERT_TRUE(a && b);
+  DataPtr alone(mj_makeData(a.get()));
+  std::vector<mjtNum> expected = Trajectory(a.get(), alone.get(), 300);
+  DataPtr da(mj_makeData(a.get())), db(mj_makeData(b.get()));
+  std::vector<mjtNum> got;
+  for (int i = 0; i < 300; ++i) {
+    mj_step(b.get(), db.get());
+    mj_step(a.get(), da.get());
+    got.insert(got.end(), da->qpos, da->qpos + a->nq);
+  }
+  EXPECT_TRUE(BitIdentical(expected, got));
+}
+
+TEST_F(LifecycleTest, ThreadPoolOnAndOffGiveIdenticalTrajectories) {
+  ModelPtr m = Scene("bowl_stack.xml");
+  ASSERT_TRUE(m);
+  DataPtr serial(mj_makeData(m.get())), pooled(mj_makeData(m.get()));
+  mju_threadpool(pooled.get(), 2);
+  EXPECT_TRUE(BitIdentical(Trajectory(m.get(), serial.get(), 400), Trajectory(m.get(), pooled.get(), 400)));
+  EXPECT_GT(serial->ncon, 0);  // the bowls are in contact: the pool had pairs to share
+}
+
+TEST_F(LifecycleTest, LoadingTheLibraryAgainChangesNothing) {
+  int before = mjp_pluginCount();
+  mj_loadPluginLibrary(PluginPath().c_str());
+  EXPECT_EQ(mjp_pluginCount(), before);
+  std::string error;
+  ModelPtr m = LoadXmlString(TorusBallXml(), &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 1.5);
+  EXPECT_LT(d->xpos[3 * BodyId(m.get(), "ball") + 2], 0.13);  // inside the hole, not on the hull (0.16)
+}
+
+}  // namespace
+}  // namespace kcbp::sim
