@@ -73,7 +73,9 @@ TEST(PackProblem, BoundGrowsWithDistanceFromTheOrigin) {
   const auto a = gl::pack_problem(near.view(), kModel), b = gl::pack_problem(far.view(), kModel);
   for (size_t j = 0; j < 4; ++j) {
     EXPECT_GT(a.tie_bound[j], 0.0);
-    if (std::fabs(near.normals[j].x) > 0.1) EXPECT_GT(b.tie_bound[j], a.tie_bound[j]) << j;  // the double rounding of x ~ 1e8
+    if (std::fabs(near.normals[j].x) > 0.1) {
+      EXPECT_GT(b.tie_bound[j], a.tie_bound[j]) << j;  // the double rounding of x ~ 1e8
+    }
   }
 }
 
