@@ -1,0 +1,18 @@
+"""kcbp: k-CBP bounding polyhedra, k-CBP BVH collision queries, and the MuJoCo plugin loader.
+
+    import kcbp, numpy as np
+    p = kcbp.build(points, k=26)             # Polytope: normals, offsets, vertices, faces, tightness
+    mesh = kcbp.Mesh(vertices, faces, k=26)  # the BVH of k-CBPs
+    c = kcbp.collide(mesh, pose_a, mesh, pose_b, margin=0.0, max_contacts=4)
+    kcbp.load_plugin()                       # registers kcbp.collision with mujoco, once
+
+Arrays: points/vertices (N, 3) float64 (other float dtypes convert), faces (T, 3) integers. A wrong
+shape raises TypeError, a bad value (NaN, an index out of range, a bad option) ValueError.
+"""
+from ._ext import (Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area, build_kdop,
+                   exact_hull, read_mesh)
+from .collide import collide, pose
+from .plugin import PluginNotBuiltError, load_plugin, plugin_path
+
+__all__ = ["Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
+           "exact_hull", "read_mesh", "collide", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError"]

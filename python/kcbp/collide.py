@@ -1,0 +1,51 @@
+"""kcbp.collide and the pose formats it accepts."""
+import numpy as np
+
+from . import _ext
+
+
+def _quat_to_mat(q):
+    """MuJoCo's convention: q = (w, x, y, z), normalised here (MuJoCo normalises too)."""
+    n = np.linalg.norm(q)
+    if not np.isfinite(n) or n == 0:
+        raise ValueError(f"pose: quaternion must be finite and non-zero, got {q.tolist()}")
+    w, x, y, z = q / n
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def pose(p):
+    """(rotation (3, 3), translation (3,)) from any accepted pose:
+    None (identity), a (4, 4) homogeneous matrix, or a pair (translation (3,), rotation) where the
+    rotation is a (3, 3) matrix or a (4,) quaternion w, x, y, z (MuJoCo's order)."""
+    if p is None:
+        return np.eye(3), np.zeros(3)
+    if isinstance(p, np.ndarray) and p.shape == (4, 4):
+        m = np.asarray(p, dtype=np.float64)
+        if not np.allclose(m[3], [0, 0, 0, 1]):
+            raise ValueError(f"pose: the last row of a 4x4 pose must be 0 0 0 1, got {m[3].tolist()}")
+        return np.ascontiguousarray(m[:3, :3]), np.ascontiguousarray(m[:3, 3])
+    if isinstance(p, (tuple, list)) and len(p) == 2:
+        t = np.ascontiguousarray(p[0], dtype=np.float64)
+        r = np.asarray(p[1], dtype=np.float64)
+        if t.shape != (3,):
+            raise ValueError(f"pose: translation must have shape (3,), got {t.shape}")
+        if r.shape == (4,):
+            r = _quat_to_mat(r)
+        elif r.shape != (3, 3):
+            raise ValueError(f"pose: rotation must be a (3, 3) matrix or a (4,) quaternion, got shape {r.shape}")
+        return np.ascontiguousarray(r), t
+    raise TypeError("pose must be None, a (4, 4) array, or (translation, rotation matrix or wxyz quaternion); "
+                    f"got {type(p).__name__}")
+
+
+def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False):
+    """Contacts between kcbp.Mesh `mesh_a` and `b` (a kcbp.Mesh or kcbp.Primitive) at the given poses.
+
+    Returns kcbp.Contacts: pos (n, 3), normal (n, 3) from A to B, dist (n,) (negative when
+    penetrating, at most `margin`), tri_a / tri_b (n,), intersect, stats; deepest first, at most
+    max_contacts. The GIL is released during the query."""
+    ra, ta = pose(pose_a)
+    rb, tb = pose(pose_b)
+    return _ext._collide(mesh_a, ra, ta, b, rb, tb, float(margin), int(max_contacts), bool(pairs), bool(boolean_only))

@@ -1,0 +1,164 @@
+// kcbp._ext.collide: contacts between a Mesh and a Mesh or Primitive at given poses.
+// The pure-Python kcbp.collide parses poses (4x4, (pos, quat) or (pos, 3x3)) and calls this.
+#include <cmath>
+#include <string>
+#include <variant>
+
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/variant.h>
+#include <nanobind/stl/vector.h>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "kcbp/error.h"
+#include "mesh.h"
+
+namespace kcbp::py {
+namespace {
+
+struct PyContacts {
+  CollideResult r;
+};
+
+PrimitiveType primitive_type(const std::string& name) {
+  if (name == "sphere") return PrimitiveType::kSphere;
+  if (name == "capsule") return PrimitiveType::kCapsule;
+  if (name == "ellipsoid") return PrimitiveType::kEllipsoid;
+  if (name == "cylinder") return PrimitiveType::kCylinder;
+  if (name == "box") return PrimitiveType::kBox;
+  throw InputError("primitive type must be sphere, capsule, ellipsoid, cylinder or box, got '" + name + "'");
+}
+const char* primitive_name(PrimitiveType t) {
+  switch (t) {
+    case PrimitiveType::kSphere: return "sphere";
+    case PrimitiveType::kCapsule: return "capsule";
+    case PrimitiveType::kEllipsoid: return "ellipsoid";
+    case PrimitiveType::kCylinder: return "cylinder";
+    case PrimitiveType::kBox: return "box";
+  }
+  return "?";
+}
+
+// A rotation that is not orthonormal would make every contact wrong without any error: refuse it.
+Pose to_pose(const Mat3& rotation, const Vec3& translation, const char* which) {
+  double err = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double dot = 0.0;
+      for (int c = 0; c < 3; ++c) dot += rotation(i, c) * rotation(j, c);
+      err = std::fmax(err, std::fabs(dot - (i == j ? 1.0 : 0.0)));
+    }
+  double det = rotation(0, 0) * (rotation(1, 1) * rotation(2, 2) - rotation(1, 2) * rotation(2, 1)) -
+               rotation(0, 1) * (rotation(1, 0) * rotation(2, 2) - rotation(1, 2) * rotation(2, 0)) +
+               rotation(0, 2) * (rotation(1, 0) * rotation(2, 1) - rotation(1, 1) * rotation(2, 0));
+  if (!(err < 1e-6) || !(det > 0))
+    throw InputError(std::string(which) + ": rotation is not a proper rotation matrix (|R R^T - I| = " +
+                     std::to_string(err) + ", det = " + std::to_string(det) + ")");
+  return Pose::from_mujoco(translation.data(), rotation.data());  // row-major 3x3, as MuJoCo's xmat
+}
+
+}  // namespace
+
+void bind_collide(nb::module_& m) {
+  nb::class_<Primitive>(m, "Primitive",
+                        "A MuJoCo primitive with MuJoCo's geom_size conventions: sphere (r), capsule (r, half-length),\n"
+                        "ellipsoid (rx, ry, rz), cylinder (r, half-height), box (half-sizes); unused sizes are ignored.")
+      .def("__init__",
+           [](Primitive* self, const std::string& type, const std::vector<double>& size) {
+             const PrimitiveType t = primitive_type(type);
+             if (size.empty() || size.size() > 3)
+               throw InputError(std::string(primitive_name(t)) + ": size must have 1 to 3 values, got " + std::to_string(size.size()));
+             glm::dvec3 s(0.0);
+             for (size_t i = 0; i < size.size(); ++i) s[i] = size[i];
+             const int used = t == PrimitiveType::kSphere ? 1 : (t == PrimitiveType::kCapsule || t == PrimitiveType::kCylinder) ? 2 : 3;
+             if (int(size.size()) < used)
+               throw InputError(std::string(primitive_name(t)) + ": needs " + std::to_string(used) + " size values, got " + std::to_string(size.size()));
+             for (int i = 0; i < used; ++i)
+               if (!(s[i] > 0) || !std::isfinite(s[i]))
+                 throw InputError(std::string(primitive_name(t)) + ": size[" + std::to_string(i) + "] must be finite and > 0, got " + std::to_string(s[i]));
+             new (self) Primitive{t, s};
+           },
+           nb::arg("type"), nb::arg("size"))
+      .def_prop_ro("type", [](const Primitive& p) { return std::string(primitive_name(p.type)); })
+      .def_prop_ro("size", [](const Primitive& p) { return own_doubles({p.size.x, p.size.y, p.size.z}); })
+      .def("__repr__", [](const Primitive& p) {
+        return std::string("<kcbp.Primitive ") + primitive_name(p.type) + " " + std::to_string(p.size.x) + " " +
+               std::to_string(p.size.y) + " " + std::to_string(p.size.z) + ">";
+      });
+
+  nb::class_<PyContacts>(m, "Contacts", "The answer of kcbp.collide; arrays are copies owned by numpy.")
+      .def("__len__", [](const PyContacts& c) { return c.r.contacts.size(); })
+      .def_prop_ro("intersect", [](const PyContacts& c) { return c.r.intersect; }, "whether some triangle pair touches")
+      .def_prop_ro("pos", [](const PyContacts& c) {
+          std::vector<glm::dvec3> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.pos);
+          return own_points(std::move(v));
+        }, "(n, 3) world positions, midway between the surfaces")
+      .def_prop_ro("normal", [](const PyContacts& c) {
+          std::vector<glm::dvec3> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.normal);
+          return own_points(std::move(v));
+        }, "(n, 3) unit normals from A to B")
+      .def_prop_ro("dist", [](const PyContacts& c) {
+          std::vector<double> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.dist);
+          return own_doubles(std::move(v));
+        }, "(n,) signed distances, negative when penetrating; deepest first")
+      .def_prop_ro("tri_a", [](const PyContacts& c) {
+          std::vector<int32_t> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.tri_a);
+          return own_i32(std::move(v));
+        }, "(n,) triangle of A")
+      .def_prop_ro("tri_b", [](const PyContacts& c) {
+          std::vector<int32_t> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.tri_b);
+          return own_i32(std::move(v));
+        }, "(n,) triangle of B, -1 for a primitive")
+      .def_prop_ro("pairs", [](const PyContacts& c) {
+          std::vector<int32_t> v;
+          for (const auto& p : c.r.pairs) { v.push_back(p.first); v.push_back(p.second); }
+          return own_i32_rows(std::move(v), 2);
+        }, "(P, 2) intersecting triangle pairs (only with pairs=True)")
+      .def_prop_ro("stats", [](const PyContacts& c) {
+          nb::dict d;
+          d["node_tests"] = c.r.stats.node_tests;
+          d["triangle_tests"] = c.r.stats.triangle_tests;
+          d["gjk_calls"] = c.r.stats.gjk_calls;
+          return d;
+        })
+      .def("__repr__", [](const PyContacts& c) { return "<kcbp.Contacts n=" + std::to_string(c.r.contacts.size()) + ">"; });
+
+  m.def("_collide",
+        [](const PyMesh& a, const Mat3& rot_a, const Vec3& pos_a, std::variant<const PyMesh*, const Primitive*> b,
+           const Mat3& rot_b, const Vec3& pos_b, double margin, int max_contacts, bool pairs, bool boolean_only) {
+          const Pose pa = to_pose(rot_a, pos_a, "pose_a");
+          const Pose pb = to_pose(rot_b, pos_b, "pose_b");
+          CollideOptions o;
+          o.margin = margin;
+          o.max_contacts = max_contacts;
+          o.want_pairs = pairs;
+          o.boolean_only = boolean_only;
+          auto out = std::make_unique<PyContacts>();
+          // The meshes are held by shared_ptr copies, so they stay valid without the GIL.
+          std::shared_ptr<const MeshBvh> keep_a = a.bvh;
+          if (const PyMesh* const* mb = std::get_if<const PyMesh*>(&b); mb && !*mb)
+            throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
+          if (const Primitive* const* pb = std::get_if<const Primitive*>(&b); pb && !*pb)
+            throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
+          if (const PyMesh* const* mb = std::get_if<const PyMesh*>(&b)) {
+            std::shared_ptr<const MeshBvh> keep_b = (*mb)->bvh;
+            nb::gil_scoped_release release;
+            collide(*keep_a, pa, *keep_b, pb, o, out->r);
+          } else {
+            const Primitive prim = *std::get<const Primitive*>(b);
+            nb::gil_scoped_release release;
+            collide(*keep_a, pa, prim, pb, o, out->r);
+          }
+          return out.release();
+        },
+        nb::arg("mesh_a"), nb::arg("rot_a"), nb::arg("pos_a"), nb::arg("b"), nb::arg("rot_b"), nb::arg("pos_b"),
+        nb::arg("margin") = 0.0, nb::arg("max_contacts") = 4, nb::arg("pairs") = false, nb::arg("boolean_only") = false,
+        nb::rv_policy::take_ownership);
+}
+
+}  // namespace kcbp::py
