@@ -62,16 +62,26 @@ PackedProblem pack_problem(const SupportProblem& pr, const FloatErrorModel& mode
     range.end = static_cast<uint32_t>(slot + n);
     range.unused = 0;
     // The centre of the bounding box: centred floats lose the least where the cloud is far away.
-    glm::dvec3 lo(INFINITY), hi(-INFINITY), abs_max(0.0);
-    bool ok = out.decide_on_cpu[g] == 0;
-    for (size_t i = 0; i < n && ok; ++i) {
+    // One branch-free pass (random data mispredicts every compare-and-branch): the box, and a sum
+    // of p * 0 that is NaN exactly when some coordinate is infinite or NaN.
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY}, poison = 0.0;
+    for (size_t i = 0; i < n; ++i) {
       const glm::dvec3& p = pr.points[member(pr, g, i)];
-      ok = finite(p);
-      lo = glm::min(lo, p), hi = glm::max(hi, p), abs_max = glm::max(abs_max, glm::abs(p));
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = p[a] < lo[a] ? p[a] : lo[a];
+        hi[a] = p[a] > hi[a] ? p[a] : hi[a];
+        poison += p[a] * 0.0;
+      }
     }
-    const glm::dvec3 centre = n ? 0.5 * lo + 0.5 * hi : glm::dvec3(0.0);
-    glm::dvec3 q_max(0.0);  // largest |p - centre| per axis
-    for (size_t i = 0; i < n && ok; ++i) q_max = glm::max(q_max, glm::abs(pr.points[member(pr, g, i)] - centre));
+    bool ok = out.decide_on_cpu[g] == 0 && poison == 0.0;
+    glm::dvec3 centre(0.0), q_max(0.0), abs_max(0.0);
+    if (n && ok)
+      for (int a = 0; a < 3; ++a) {
+        centre[a] = 0.5 * lo[a] + 0.5 * hi[a];
+        // Rounding is monotone, so the largest |fl(p - centre)| is at the box's faces.
+        q_max[a] = std::max(hi[a] - centre[a], centre[a] - lo[a]);
+        abs_max[a] = std::max(std::fabs(lo[a]), std::fabs(hi[a]));
+      }
     // Bounds per normal, then the group's depth range.
     double range_l = 0.0;
     for (size_t j = 0; j < k && ok; ++j) {
