@@ -74,7 +74,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> ratios;
   for (const Scene& s : scenes) {
     std::string path = ScenePath(s.file);
-    // kcbp first: its build cache must not be warm from another variant's compile.
+    // MuJoCo caches mesh assets between compiles: warm that cache with one hull compile first so
+    // that both timed compiles see it warm. kcbp's own build cache stays cold for its first
+    // compile (the hull variant has no kcbp instance, so it builds nothing).
+    Measure(path, Variant::kHull, false, 0.0, 1);
     Timing kcbp = Measure(path, Variant::kKcbp, false, s.settle, steps);
     Timing hull = Measure(path, Variant::kHull, false, s.settle, steps);
     Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5));

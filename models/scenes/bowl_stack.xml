@@ -1,4 +1,4 @@
-<!-- Three object_sim bowls dropped one above the other: a stack of non-convex objects. With
+<!-- Three object_sim bowls released 2.5 and 5 cm above their nested places: a stack of non-convex objects. With
      kcbp they nest (each bowl sits a little above the one below); MuJoCo's hulls stack them rim
      on rim, a full bowl height (0.077) apart. -->
 <mujoco model="bowl_stack">
@@ -22,11 +22,11 @@
       <freejoint/>
       <geom name="bowl0" type="mesh" mesh="bowl"><plugin instance="kcbp"/></geom>
     </body>
-    <body name="bowl1" pos="0.002 0 0.13">
+    <body name="bowl1" pos="0.002 0 0.09">
       <freejoint/>
       <geom name="bowl1" type="mesh" mesh="bowl"><plugin instance="kcbp"/></geom>
     </body>
-    <body name="bowl2" pos="-0.002 0.001 0.22">
+    <body name="bowl2" pos="-0.002 0.001 0.14">
       <freejoint/>
       <geom name="bowl2" type="mesh" mesh="bowl"><plugin instance="kcbp"/></geom>
     </body>
