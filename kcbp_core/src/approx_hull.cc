@@ -91,7 +91,7 @@ ApproxHull approximate_hull(const std::vector<glm::dvec3>& points, int grid) {
   const double sv = hi[1] > lo[1] ? grid / (hi[1] - lo[1]) : 0.0;
   auto cell = [grid](double x, double lo_x, double s) {
     const double c = (x - lo_x) * s;
-    return c <= 0 ? 0 : c >= grid - 1 ? grid - 1 : static_cast<int>(c);
+    return !(c > 0) ? 0 : c >= grid - 1 ? grid - 1 : static_cast<int>(c);  // !(c > 0) also catches NaN
   };
   auto take_min = [](Slot& s, double x, size_t i) { if (x < s.value) s.value = x, s.index = static_cast<uint32_t>(i); };
   auto take_max = [](Slot& s, double x, size_t i) { if (x > s.value) s.value = x, s.index = static_cast<uint32_t>(i); };

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "kcbp/approx_hull.h"
@@ -198,6 +199,17 @@ void check_point_set(const std::vector<glm::dvec3>& points, const std::string& w
   check_finite(points, what);
   if (points.size() < 4 || !spans_volume(points))
     throw InputError(what + ": the set has no volume (fewer than 4 affinely independent points: flat, collinear or repeated)");
+  // Volumes go as length cubed: beyond these bounds they overflow or underflow a double.
+  constexpr double kLargest = 1e100, kSmallestExtent = 1e-100;
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const glm::dvec3& p = points[i];
+    if (std::fabs(p.x) > kLargest || std::fabs(p.y) > kLargest || std::fabs(p.z) > kLargest)
+      throw InputError(what + ": vertex " + std::to_string(i) + " has a coordinate beyond 1e100 (kcbp's limit; scale the input)");
+    lo = glm::min(lo, p), hi = glm::max(hi, p);
+  }
+  if (glm::length(hi - lo) < kSmallestExtent)
+    throw InputError(what + ": the set is smaller than 1e-100 across (kcbp's limit; scale the input)");
 }
 
 BuildResult build_from_normals(const std::vector<glm::dvec3>& points, std::vector<glm::dvec3> normals,
@@ -245,8 +257,12 @@ BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions
     out = build_from_normals(points, normals, options.search, what);
   } catch (const InputError&) {
     // k-means can leave a direction uncovered when the hull has few faces: the equal-area
-    // normals always surround the origin, so they always bound the points.
-    out = build_from_normals(points, equal_area_normals(options.k), options.search, what);
+    // normals always surround the origin, so they bound any set double precision can resolve.
+    try {
+      out = build_from_normals(points, equal_area_normals(options.k), options.search, what);
+    } catch (const InputError& e) {
+      throw InputError(what + ": cannot bound this point set: " + e.what());
+    }
   }
   // Where a k-DOP of the same k exists it competes on the real points: on box-like shapes the
   // axis slabs can beat clustered normals by a hair, and a k-CBP should never lose to them.

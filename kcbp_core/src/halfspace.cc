@@ -164,6 +164,17 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
   }
   io.neighbors.assign(io.vertices.size(), {});
   for (size_t v = 0; v < adjacent.size(); ++v) io.neighbors[v].assign(adjacent[v].begin(), adjacent[v].end());
+  // Planes whose distances from c span more than double precision resolves can leave no vertex
+  // that passes the tolerance: say so rather than hand back an empty or flat polytope.
+  // A closed polytope: at least 4 faces, and every edge used once in each direction.
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  for (const auto& f : io.faces)
+    for (size_t i = 0; i < f.vertices.size(); ++i) ++directed[{f.vertices[i], f.vertices[(i + 1) % f.vertices.size()]}];
+  bool closed = io.faces.size() >= 4;
+  for (const auto& [e, n] : directed) closed = closed && n == 1 && directed.count({e.second, e.first});
+  if (!closed || io.vertices.size() < 4 || !(io.volume > 0) || !std::isfinite(io.volume))
+    throw InputError("half-space intersection: numerically degenerate (" + std::to_string(io.vertices.size()) +
+                     " vertices; the planes' extents differ by more than double precision resolves)");
 }
 
 std::vector<glm::dvec3> enumerate_vertices(const std::vector<glm::dvec3>& n, const std::vector<double>& d, double tolerance) {

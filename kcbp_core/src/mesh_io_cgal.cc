@@ -57,6 +57,26 @@ void throw_first_bad_obj_vertex(const std::string& path) {
   throw InputError(path + ": not a valid .obj file (CGAL could not parse it: a face index out of range or a bad line)");
 }
 
+// CGAL 5.5's PLY reader indexes the last element when it meets a "property" line, even before any
+// "element" line (undefined behaviour, found by fuzzing). Check that order in the header first.
+void check_ply_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  bool seen_element = false;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 1 && line != "ply") throw InputError(path + ": not a PLY file (the first line is not 'ply')");
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "element") seen_element = true;
+    if (word == "property" && !seen_element)
+      throw InputError(path + ": bad PLY header: 'property' before any 'element' (line " + std::to_string(n) + ")");
+    if (word == "end_header") return;
+  }
+  throw InputError(path + ": bad PLY header: no 'end_header'");
+}
+
 }  // namespace
 
 void check_finite(const std::vector<glm::dvec3>& points, const std::string& what) {
@@ -84,6 +104,7 @@ TriMesh read_mesh(const std::string& path) {
   } else if (ext == "obj" || ext == "stl" || ext == "ply" || ext == "off") {
     std::vector<Point> points;
     std::vector<std::vector<std::size_t>> polygons;
+    if (ext == "ply") check_ply_header(path);
     bool ok = false;
     {
       // CGAL prints its own parse warnings to std::cerr; keep them, the error below names the file.

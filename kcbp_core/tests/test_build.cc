@@ -130,6 +130,31 @@ TEST(Build, PointSetsWithoutVolumeOrWithNaNAreRejected) {
   EXPECT_NE(message(nan).find("vertex 7"), std::string::npos);
 }
 
+TEST(Build, CoordinatesBeyondTheLimitsAreRejected) {
+  auto pts = test::random_cloud(100, 3);
+  pts[42].z = 2e100;
+  try {
+    build_kcbp(pts, {}, "big.obj");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("big.obj: vertex 42 has a coordinate beyond 1e100"), std::string::npos) << e.what();
+  }
+  auto tiny = test::random_cloud(100, 3, 1e-102);
+  EXPECT_THROW(build_kcbp(tiny, {}), InputError);
+}
+
+TEST(Build, SetsTooAnisotropicForDoublesGiveAnErrorNotAWrongPolytope) {
+  // Found by fuzzing: extents of 1e30 against 1e11 left the dual mapping with an open surface.
+  const std::vector<glm::dvec3> pts = {{4.153225838609651e+21, -163863840279.8125, -2.7159972657049966e+22},
+                                       {3.181243668071696e+30, 0, 0}, {0, -37502894697942, 0}, {1e11, 1e11, 1e22}};
+  try {
+    const BuildResult b = build_kcbp(pts, {});
+    expect_bounds(pts, b.polytope, exact_hull(pts).volume, "anisotropic");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot bound"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Build, HugeAndTinyCoordinatesWork) {
   for (double s : {1e-30, 1e30}) {
     auto pts = test::random_cloud(2000, 12, s);
