@@ -61,7 +61,7 @@ def _segments_hit_triangles(p0, p1, tris, chunk=200000):
             q = np.cross(sv, e1[None])
             v = f * np.einsum("ijk,ijk->ij", d, q)
             t = f * np.einsum("jk,ijk->ij", e2, q)
-        hit = (np.abs(a) > 1e-300) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= 1)
+            hit = (np.abs(a) > 1e-300) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= 0) & (t <= 1)
         if hit.any():
             return True
     return False

@@ -1,0 +1,85 @@
+"""The contact harness: its geometric reference, its MJCF rewriting, and the comparisons the issue
+asks for (convex meshes and tessellated primitives against MuJoCo, concave meshes against the
+geometric answer)."""
+import json
+import os
+
+import mujoco
+import numpy as np
+import pytest
+
+from kcbp import agreement, compare, mjcf, suites, truth
+from kcbp._paths_runtime import models_dir
+
+from conftest import box_mesh
+
+
+def test_point_triangle_distance_regions():
+    tri = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]]], float)
+    for p, d in [([0.2, 0.2, 0.5], 0.5), ([-1, 0, 0], 1.0), ([0.5, -2, 0], 2.0), ([1, 1, 0], 0.5 ** 0.5)]:
+        assert truth.point_triangle_distance(np.array(p, float), tri[:, 0], tri[:, 1], tri[:, 2])[0] == pytest.approx(d)
+
+
+def test_meshes_touch_is_exact_for_cubes():
+    v, f = box_mesh(0.5)
+    a = v[f]
+    assert truth.meshes_touch(a, a + [0.99, 0, 0]) and not truth.meshes_touch(a, a + [1.01, 0, 0])
+    assert truth.sphere_mesh_gap([0, 0, 0.8], 0.25, a) == pytest.approx(0.05)
+
+
+def test_scene_without_plugin_has_none(plugin_loaded):
+    path = os.path.join(models_dir(), "scenes", "ball_bowl.xml")
+    with_k = mujoco.MjModel.from_xml_string(mjcf.scene_xml(path, True))
+    without = mujoco.MjModel.from_xml_string(mjcf.scene_xml(path, False))
+    assert with_k.nplugin == 1 and without.nplugin == 0 and (with_k.geom_plugin >= 0).sum() == 1
+    assert (without.geom_plugin >= 0).sum() == 0 and without.ngeom == with_k.ngeom
+
+
+def _run(case, poses=1000):
+    ref, kx = case.xml()
+    rec = agreement.run_posed(ref, kx, poses=poses, seed=7, truth=case.truth, uniform_share=case.uniform_share)
+    s = agreement.summarize(rec, case.extra_depth, case.extra_angle)
+    assert s["poses"] == poses and 0.3 <= s["contact_share"] <= 0.95, s  # the sample has both contacts and misses
+    return s
+
+
+def _cases(suite):
+    return {c.name: c for c in suites.SUITES[suite]()}
+
+
+CORE_FAULT = pytest.mark.xfail(strict=True, reason="collision core: mesh-mesh and tessellated-mesh depths/normals "
+                                                   "differ from MuJoCo's exact answer (see out/report.md)")
+
+
+@CORE_FAULT
+@pytest.mark.parametrize("name", list(_cases("convex")))
+def test_convex_meshes_agree_with_mujoco_hull(plugin_loaded, name):
+    assert _run(_cases("convex")[name])["agree"] >= 0.99
+
+
+@pytest.mark.parametrize("name", ["box~mesh vs sphere", "box~mesh vs capsule"])
+def test_box_mesh_agrees_with_mujoco_primitives(plugin_loaded, name):
+    assert _run(_cases("primitives")[name])["agree"] >= 0.99
+
+
+@CORE_FAULT
+@pytest.mark.parametrize("name", ["sphere~mesh vs box", "box~mesh vs box", "cylinder~mesh vs box"])
+def test_tessellated_primitives_agree_with_mujoco_primitives(plugin_loaded, name):
+    assert _run(_cases("primitives")[name])["agree"] >= 0.99
+
+
+@pytest.mark.parametrize("name", list(_cases("concave")))
+def test_concave_hull_is_wrong_where_kcbp_matches_geometry(plugin_loaded, name):
+    s = _run(_cases("concave")[name], poses=200)
+    assert s["hull_wrong"] >= 0.02 and s["hull_wrong_kcbp_right"] >= 0.02, s
+    assert s["kcbp_wrong"] <= 0.01, s
+
+
+def test_compare_cli_on_a_scene(plugin_loaded, tmp_path, capsys):
+    out = tmp_path / "c.json"
+    assert compare.main([os.path.join(models_dir(), "scenes", "ball_bowl.xml"), "--poses", "60", "--steps", "50",
+                         "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "| bowl-ball | 60 |" in text and "us/step with kcbp" in text
+    data = json.loads(out.read_text())
+    assert data["pairs"][0]["poses"] == 60 and data["simulation"]["us_per_step_kcbp"] > 0

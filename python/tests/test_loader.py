@@ -1,0 +1,69 @@
+"""kcbp.load_plugin in fresh interpreters: MuJoCo's plugin table is per process and a clash can
+end the process, so every scenario runs in a subprocess and must exit 0 and print its marker."""
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import kcbp
+
+PROBE = ('<mujoco><extension><plugin plugin="kcbp.collision"><instance name="k"/></plugin></extension>'
+         '<asset><mesh name="m" builtin="sphere" params="1"/></asset><worldbody>'
+         '<geom type="mesh" mesh="m"><plugin instance="k"/></geom></worldbody></mujoco>')
+
+
+def run(code, plugin, **env):
+    full = dict(os.environ, KCBP_PLUGIN=plugin, **env)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=full, timeout=120)
+    return r.returncode, r.stdout + r.stderr
+
+
+def test_twice_returns_the_same_path_and_the_model_compiles(plugin_loaded):
+    path = kcbp.plugin_path()
+    code = (f"import kcbp\na = kcbp.load_plugin()\nb = kcbp.load_plugin()\nassert a == b == {path!r}, (a, b)\n"
+            f"import mujoco\nm = mujoco.MjModel.from_xml_string({PROBE!r})\nassert m.nplugin == 1\nprint('OK')")
+    rc, out = run(code, path)
+    assert rc == 0 and "OK" in out, out
+
+
+def test_after_import_mujoco(plugin_loaded):
+    code = f"import mujoco\nimport kcbp\nkcbp.load_plugin()\nmujoco.MjModel.from_xml_string({PROBE!r})\nprint('OK')"
+    rc, out = run(code, kcbp.plugin_path())
+    assert rc == 0 and "OK" in out, out
+
+
+def test_already_loaded_by_mujoco_loads_nothing(plugin_loaded):
+    path = kcbp.plugin_path()
+    code = (f"import mujoco\nmujoco.mj_loadPluginLibrary({path!r})\nimport kcbp\nassert kcbp.load_plugin() == ''\n"
+            f"assert kcbp.load_plugin() == ''\nmujoco.MjModel.from_xml_string({PROBE!r})\nprint('OK')")
+    rc, out = run(code, path)
+    assert rc == 0 and "OK" in out, out
+
+
+def test_a_second_copy_elsewhere_is_not_loaded(plugin_loaded, tmp_path):
+    # Loading this copy for real would make MuJoCo exit the process ("already registered").
+    copy = tmp_path / "libkcbp_collision.so"
+    shutil.copy(kcbp.plugin_path(), copy)
+    path = kcbp.plugin_path()
+    code = (f"import kcbp\na = kcbp.load_plugin()\nb = kcbp.load_plugin({str(copy)!r})\nassert a == b == {path!r}\n"
+            "print('OK')")
+    rc, out = run(code, path)
+    assert rc == 0 and "OK" in out, out
+
+
+def test_concurrent_calls_load_once(plugin_loaded):
+    code = ("import threading, kcbp\nout = []\nts = [threading.Thread(target=lambda: out.append(kcbp.load_plugin())) for _ in range(8)]\n"
+            "[t.start() for t in ts]\n[t.join() for t in ts]\nassert len(set(out)) == 1 and out[0], out\nprint('OK')")
+    rc, out = run(code, kcbp.plugin_path())
+    assert rc == 0 and "OK" in out, out
+
+
+def test_missing_plugin_is_a_clear_error(tmp_path):
+    missing = str(tmp_path / "nowhere" / "libkcbp_collision.so")
+    code = ("import kcbp\ntry:\n    kcbp.load_plugin()\nexcept kcbp.PluginNotBuiltError as e:\n    print('ERR', e)\n"
+            "try:\n    kcbp.plugin_path()\nexcept FileNotFoundError as e:\n    print('ERR2', e)\n")
+    rc, out = run(code, missing)
+    assert rc == 0 and f"ERR {kcbp.plugin.LIBRARY} not found (looked in: {missing})" in out and "make build" in out, out
+    assert "ERR2" in out, out

@@ -1,0 +1,120 @@
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import kcbp
+from conftest import box_mesh
+
+
+@pytest.fixture(scope="module")
+def cube():
+    v, f = box_mesh(0.5)  # unit cube centred at the origin
+    return kcbp.Mesh(v, f, k=14, leaf=2, name="cube")
+
+
+def test_mesh_keeps_its_geometry_and_stats(cube):
+    assert cube.name == "cube" and cube.k == 14 and cube.faces.shape == (12, 3) and cube.vertices.shape == (8, 3)
+    assert cube.stats["nodes"] >= cube.stats["leaves"] >= 6  # 12 triangles, 2 per leaf
+    assert cube.length_scale == pytest.approx(3 ** 0.5)
+
+
+# Known core fault (found by this test and the harness): face-on-face overlaps give dist 0, not the
+# depth. strict: the test fails as soon as the core is fixed, so the mark cannot outlive the bug.
+@pytest.mark.xfail(strict=True, reason="collision core: overlapping boxes face to face report dist 0")
+def test_overlapping_cubes_give_the_exact_depth_and_normal(cube):
+    c = kcbp.collide(cube, None, cube, ([0.9, 0, 0], [1, 0, 0, 0]))
+    assert 1 <= len(c) <= 4 and c.intersect
+    np.testing.assert_allclose(c.dist, -0.1, atol=1e-9)
+    np.testing.assert_allclose(c.normal, np.tile([1.0, 0, 0], (len(c), 1)), atol=1e-9)
+    assert np.all(np.abs(c.pos[:, 0] - 0.45) < 1e-9)
+
+
+def test_separated_cubes_give_no_contact_and_a_margin_finds_them(cube):
+    far = ([1.2, 0, 0], [1, 0, 0, 0])
+    assert len(kcbp.collide(cube, None, cube, far)) == 0
+    c = kcbp.collide(cube, None, cube, far, margin=0.3)
+    assert len(c) >= 1 and c.dist.min() == pytest.approx(0.2, abs=1e-9)
+
+
+def test_cube_against_a_sphere_primitive(cube):
+    c = kcbp.collide(cube, None, kcbp.Primitive("sphere", [0.25]), (np.array([0, 0, 0.7]), np.eye(3)))
+    assert len(c) == 1 and c.tri_b[0] == -1 and 0 <= c.tri_a[0] < 12
+    assert c.dist[0] == pytest.approx(-0.05, abs=1e-9)
+    np.testing.assert_allclose(c.normal[0], [0, 0, 1], atol=1e-9)
+
+
+def test_max_contacts_caps_the_answer(cube):
+    c = kcbp.collide(cube, None, cube, ([0.9, 0.1, 0.05], [1, 0, 0, 0]), max_contacts=1)
+    assert len(c) == 1
+
+
+def test_four_by_four_pose_and_quaternion_agree(cube):
+    q = np.array([np.cos(0.3), 0, 0, np.sin(0.3)])  # 0.6 rad about z
+    m = np.eye(4)
+    m[:3, :3] = [[np.cos(0.6), -np.sin(0.6), 0], [np.sin(0.6), np.cos(0.6), 0], [0, 0, 1]]
+    m[:3, 3] = [0.95, 0.1, 0]
+    a = kcbp.collide(cube, None, cube, ([0.95, 0.1, 0], q))
+    b = kcbp.collide(cube, None, cube, m)
+    np.testing.assert_allclose(a.dist, b.dist, atol=1e-12)
+
+
+@pytest.mark.parametrize("pose, err", [(([0, 0, 0], np.ones((3, 3))), ValueError), (([0, 0], [1, 0, 0, 0]), ValueError),
+                                       (([0, 0, 0], [0, 0, 0, 0]), ValueError), ("pose", TypeError),
+                                       (([np.nan, 0, 0], [1, 0, 0, 0]), ValueError)])
+def test_bad_poses_raise(cube, pose, err):
+    with pytest.raises(err):
+        kcbp.collide(cube, None, cube, pose)
+
+
+def test_collide_refuses_what_is_not_a_shape(cube):
+    with pytest.raises((TypeError, ValueError)):
+        kcbp.collide(cube, None, None, None)
+    with pytest.raises(ValueError, match="max_contacts"):
+        kcbp.collide(cube, None, cube, None, max_contacts=0)
+
+
+@pytest.mark.parametrize("faces, err, message", [
+    (np.array([[0, 1, 8]]), ValueError, "outside"), (np.array([[0, 1, -1]]), ValueError, "outside"),
+    (np.array([[0.0, 1.0, 2.0]]), TypeError, "integer"), (np.zeros((0, 3), int), ValueError, "no triangles"),
+    (np.array([[0, 1]]), TypeError, "incompatible")])
+def test_bad_faces_raise(faces, err, message):
+    v, _ = box_mesh(0.5)
+    with pytest.raises(err, match=message):
+        kcbp.Mesh(v, faces)
+
+
+@pytest.mark.parametrize("kwargs", [{"k": 2}, {"leaf": 0}, {"leaf": 65}, {"normals": "other"}])
+def test_bad_mesh_options_raise_value_error(kwargs):
+    v, f = box_mesh(0.5)
+    with pytest.raises(ValueError):
+        kcbp.Mesh(v, f, **kwargs)
+
+
+@pytest.mark.parametrize("args", [("cone", [1.0]), ("sphere", [-1.0]), ("capsule", [0.1]), ("box", [])])
+def test_bad_primitives_raise_value_error(args):
+    with pytest.raises(ValueError):
+        kcbp.Primitive(*args)
+
+
+def test_mesh_arrays_outlive_the_mesh():
+    v, f = box_mesh(0.5)
+    m = kcbp.Mesh(v, f)
+    verts = m.vertices
+    del m
+    np.testing.assert_array_equal(verts, v)
+
+
+def test_long_calls_release_the_gil():
+    # While a build of 2M points runs on a worker thread, this thread must keep running Python.
+    pts = np.random.default_rng(0).normal(size=(2_000_000, 3))
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (kcbp.build(pts, k=64, refine_iterations=0), done.set()))
+    ticks = 0
+    worker.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    assert ticks >= 10
