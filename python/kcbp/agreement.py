@@ -3,6 +3,7 @@
 geometric answer. One record per pose; summaries in summarize()."""
 import numpy as np
 
+from ._ext import Mesh, Primitive
 from .collide import collide
 from .posed import PairModel, angle_deg, geom_pose, kcbp_shape, random_direction, random_quat, touching_center
 
@@ -19,7 +20,10 @@ def run_posed(ref_xml, kcbp_xml, poses=1000, seed=0, depth_range=(-0.01, 0.03), 
     ref, kc = PairModel(ref_xml), PairModel(kcbp_xml)
     # kcbp's core called directly (kcbp.collide), beside the plugin: tells a plugin fault from a core one
     core_a, core_b = kcbp_shape(kc, kc.ga), kcbp_shape(kc, kc.gb)
-    core_ok = not (kc.a_is_plane)
+    # kcbp.collide takes a mesh first: swap a primitive-mesh pair and flip its normals back
+    swap = isinstance(core_a, Primitive) and isinstance(core_b, Mesh)
+    core_ok = isinstance(core_a, (Mesh, Primitive)) and isinstance(core_b, (Mesh, Primitive)) and \
+        (isinstance(core_a, Mesh) or isinstance(core_b, Mesh))
     size = min(ref.size_a if not ref.a_is_plane else np.inf, ref.size_b)
     rng = np.random.default_rng(seed)
     rows = []
@@ -43,9 +47,13 @@ def run_posed(ref_xml, kcbp_xml, poses=1000, seed=0, depth_range=(-0.01, 0.03), 
                "angle": angle_deg(nr[0], nk[0]) if len(dr) and len(dk) else np.nan,
                "pos": float(np.linalg.norm(pr[0] - pk[0])) if len(dr) and len(dk) else np.nan}
         if core_ok:
-            c = collide(core_a, geom_pose(kc, kc.ga), core_b, geom_pose(kc, kc.gb), max_contacts=4)
+            if swap:
+                c = collide(core_b, geom_pose(kc, kc.gb), core_a, geom_pose(kc, kc.ga), max_contacts=4)
+            else:
+                c = collide(core_a, geom_pose(kc, kc.ga), core_b, geom_pose(kc, kc.gb), max_contacts=4)
+            n_c = -c.normal if swap else c.normal
             row.update(n_core=len(c), d_core=c.dist[0] if len(c) else np.nan,
-                       angle_core=angle_deg(nr[0], c.normal[0]) if len(dr) and len(c) else np.nan)
+                       angle_core=angle_deg(nr[0], n_c[0]) if len(dr) and len(c) else np.nan)
         if truth is not None:
             row["truth"] = bool(truth(kc))
         rows.append(row)

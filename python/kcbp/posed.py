@@ -70,6 +70,8 @@ def kcbp_shape(pm, g):
     from . import _ext
     from .mjcf import TYPE_NAMES
     t = TYPE_NAMES[int(pm.m.geom_type[g])]
+    if t in ("plane", "hfield", "sdf"):  # not kcbp.collide's shapes
+        return None
     if t != "mesh":
         return _ext.Primitive(t, pm.m.geom_size[g].tolist())
     i = int(pm.m.geom_dataid[g])
