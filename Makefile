@@ -17,11 +17,20 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-test: build
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+# The Python package, reinstalled only when its sources or the core's change (a stamp); its CMake
+# build folder (python/build/) persists, so a reinstall recompiles only what changed.
+PY_STAMP := $(BUILD)/python-installed.stamp
+PY_SOURCES := $(shell find python/pyproject.toml python/CMakeLists.txt python/src python/kcbp kcbp_core/src kcbp_core/include kcbp_core/CMakeLists.txt -type f -not -name '*.pyc' 2>/dev/null)
+$(PY_STAMP): $(PY_SOURCES)
+	$(PY) -m pip install --no-build-isolation -q ./python
+	@touch $@
 
-demo: build
-	scripts/demo.sh $(BUILD)
+test: build $(PY_STAMP)
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	KCBP_PLUGIN=$(CURDIR)/$(BUILD)/lib/libkcbp_collision.so KCBP_REQUIRE_PLUGIN=1 $(PY) -m pytest python/tests -q
+
+demo: build $(PY_STAMP)
+	KCBP_PLUGIN=$(CURDIR)/$(BUILD)/lib/libkcbp_collision.so scripts/demo.sh $(BUILD)
 
 bench: build
 	scripts/bench.sh $(BUILD)
