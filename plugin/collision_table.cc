@@ -12,13 +12,15 @@
 namespace kcbp::plugin {
 namespace {
 
-// Written once inside std::call_once before any model can use kcbp, read-only afterwards.
+// slot: written once at registration. original: saved by the first user of the table, read-only
+// while any model with kcbp is alive (the only time Collide can be reached).
 struct Table {
   int slot = -1;
   mjfCollision original[mjNGEOMTYPES][mjNGEOMTYPES] = {};
 };
 Table g_table;
-std::once_flag g_install_once;
+std::mutex g_users_mutex;
+int g_users = 0;  // live model builds using the table
 
 int KcbpInstance(const mjModel* m, int g) {
   int inst = m->geom_plugin[g];
@@ -101,14 +103,26 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
 
 }  // namespace
 
-void InstallCollisionTable(int slot) {
-  std::call_once(g_install_once, [slot] {
-    g_table.slot = slot;
-    for (int a = 0; a < mjNGEOMTYPES; ++a) {
-      for (int b = 0; b < mjNGEOMTYPES; ++b) g_table.original[a][b] = mjCOLLISIONFUNC[a][b];
-    }
-    for (int t = mjGEOM_SPHERE; t <= mjGEOM_MESH; ++t) mjCOLLISIONFUNC[t][mjGEOM_MESH] = Collide;
-  });
+void SetPluginSlot(int slot) { g_table.slot = slot; }
+
+// The entries go in when the first model with kcbp is built and come out when the last one is
+// released. While none is alive the table is MuJoCo's own, so a process that loaded the plugin
+// but uses no kcbp model is MuJoCo bit for bit, mj_geomDistance included (MuJoCo picks its
+// native-CCD distance path by comparing the table entry with its own mjc_Convex). Entries are
+// written with atomic stores: another thread may be reading the table for another model.
+void AcquireCollisionTable() {
+  std::lock_guard<std::mutex> lock(g_users_mutex);
+  if (g_users++ > 0) return;
+  for (int a = 0; a < mjNGEOMTYPES; ++a)
+    for (int b = 0; b < mjNGEOMTYPES; ++b) g_table.original[a][b] = __atomic_load_n(&mjCOLLISIONFUNC[a][b], __ATOMIC_ACQUIRE);
+  for (int t = mjGEOM_SPHERE; t <= mjGEOM_MESH; ++t) __atomic_store_n(&mjCOLLISIONFUNC[t][mjGEOM_MESH], &Collide, __ATOMIC_RELEASE);
+}
+
+void ReleaseCollisionTable() {
+  std::lock_guard<std::mutex> lock(g_users_mutex);
+  if (g_users == 0 || --g_users > 0) return;
+  for (int t = mjGEOM_SPHERE; t <= mjGEOM_MESH; ++t)
+    __atomic_store_n(&mjCOLLISIONFUNC[t][mjGEOM_MESH], g_table.original[t][mjGEOM_MESH], __ATOMIC_RELEASE);
 }
 
 }  // namespace kcbp::plugin

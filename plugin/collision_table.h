@@ -8,8 +8,12 @@
 
 namespace kcbp::plugin {
 
-// Saves the current entries and installs kcbp's, once per process (std::call_once); `slot` is
-// kcbp.collision's registered plugin slot, used to recognise owned pairs.
-void InstallCollisionTable(int slot);
+// kcbp.collision's registered plugin slot, used to recognise owned pairs; set at registration.
+void SetPluginSlot(int slot);
+
+// Counted: the first call saves the current entries and installs kcbp's, the last release puts
+// the saved ones back. Called once per live model build (see model_build.cc).
+void AcquireCollisionTable();
+void ReleaseCollisionTable();
 
 }  // namespace kcbp::plugin

@@ -69,7 +69,7 @@ void KcbpCollision::RegisterPlugin() {
   };
 
   int slot = mjp_registerPlugin(&plugin);
-  InstallCollisionTable(slot);
+  SetPluginSlot(slot);
 }
 
 }  // namespace kcbp::plugin

@@ -12,6 +12,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "collision_table.h"
 #include "support_backend.h"
 
 namespace kcbp::plugin {
@@ -272,10 +273,17 @@ ModelBuild::~ModelBuild() {
   if (verbose) std::fprintf(stderr, "kcbp.collision: freed %d mesh BVH(s)\n", meshes_built);
 }
 
+// Every live reference to a build also holds kcbp's entries in MuJoCo's collision table.
 std::shared_ptr<const ModelBuild> AcquireModelBuild(const mjModel* m, int slot, std::string* error) {
-  return Registry::Get().Acquire(m, slot, error);
+  auto build = Registry::Get().Acquire(m, slot, error);
+  if (build) AcquireCollisionTable();
+  return build;
 }
 
-void ReleaseModelBuild(std::shared_ptr<const ModelBuild>* build) { Registry::Get().Release(build); }
+void ReleaseModelBuild(std::shared_ptr<const ModelBuild>* build) {
+  if (!*build) return;
+  Registry::Get().Release(build);
+  ReleaseCollisionTable();
+}
 
 }  // namespace kcbp::plugin

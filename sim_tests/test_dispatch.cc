@@ -2,9 +2,10 @@
 // replaces process-global collision-table entries and has to hand every pair it does not own to
 // MuJoCo's own function. Its own program, since the plugin must not be loaded at the start.
 //
-// Not covered, because it does differ: mj_geomDistance picks its nativeccd path by comparing the
-// table entry with mjc_Convex, so with kcbp loaded it takes the collision-function path for
-// mesh pairs (plugin/README.md, "Known limitations").
+// mj_geomDistance picks its native-CCD path by comparing the table entry with mjc_Convex, so
+// kcbp's entries are in the table only while a model using kcbp is alive: then, and only then,
+// mj_geomDistance on other models' mesh pairs takes the collision-function path
+// (plugin/README.md, "Known limitations"). Both halves are tested here.
 #include <cstring>
 #include <string>
 #include <vector>
@@ -12,6 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "scene_variants.h"
+
+// Exported by libmujoco but not declared in its public headers.
+extern "C" int mjc_Convex(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtNum margin);
 
 namespace kcbp::sim {
 namespace {
@@ -35,6 +39,7 @@ constexpr char kPlainXml[] = R"(<mujoco>
 </mujoco>)";
 
 struct Result {
+  std::vector<mjtNum> distances;  // mj_geomDistance between every pair of geoms, with fromto
   std::vector<mjtNum> qpos;
   std::vector<mjtNum> contact_dist;  // every contact's distance, in order
   int contacts = 0;
@@ -47,6 +52,13 @@ Result Simulate() {
   Result r;
   if (!m) return r;
   DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  for (int g1 = 0; g1 < m->ngeom; ++g1)
+    for (int g2 = g1 + 1; g2 < m->ngeom; ++g2) {
+      mjtNum fromto[6];
+      r.distances.push_back(mj_geomDistance(m.get(), d.get(), g1, g2, 0.5, fromto));
+      r.distances.insert(r.distances.end(), fromto, fromto + 6);
+    }
   for (int i = 0; i < 500; ++i) {
     mj_step(m.get(), d.get());
     r.qpos.insert(r.qpos.end(), d->qpos, d->qpos + m->nq);
@@ -68,6 +80,33 @@ TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
   EXPECT_EQ(std::memcmp(before.contact_dist.data(), after.contact_dist.data(),
                         before.contact_dist.size() * sizeof(mjtNum)), 0);
   EXPECT_EQ(before.contacts, after.contacts);
+  ASSERT_EQ(before.distances.size(), after.distances.size());
+  EXPECT_EQ(std::memcmp(before.distances.data(), after.distances.data(), before.distances.size() * sizeof(mjtNum)), 0)
+      << "mj_geomDistance changed with the plugin loaded and no kcbp model alive";
+}
+
+constexpr char kKcbpXml[] = R"(<mujoco>
+  <extension><plugin plugin="kcbp.collision"><instance name="kcbp"/></plugin></extension>
+  <asset><mesh name="ball" builtin="sphere" params="2" scale="0.05 0.05 0.05"/></asset>
+  <worldbody><geom type="mesh" mesh="ball"><plugin instance="kcbp"/></geom></worldbody>
+</mujoco>)";
+
+TEST(DispatchTest, KcbpEntriesAreInTheTableOnlyWhileAKcbpModelIsAlive) {
+  LoadKcbpPlugin();
+  const mjfCollision own = mjCOLLISIONFUNC[mjGEOM_MESH][mjGEOM_MESH];
+  {
+    std::string error;
+    ModelPtr m = LoadXmlString(kKcbpXml, &error);
+    ASSERT_TRUE(m) << error;
+    DataPtr d(mj_makeData(m.get()));
+    EXPECT_NE(mjCOLLISIONFUNC[mjGEOM_MESH][mjGEOM_MESH], own) << "kcbp's entry should be installed";
+    EXPECT_NE(mjCOLLISIONFUNC[mjGEOM_SPHERE][mjGEOM_MESH], mjc_Convex);
+    DataPtr d2(mj_makeData(m.get()));
+    d.reset();
+    EXPECT_NE(mjCOLLISIONFUNC[mjGEOM_MESH][mjGEOM_MESH], own) << "still one mjData alive";
+  }
+  EXPECT_EQ(mjCOLLISIONFUNC[mjGEOM_MESH][mjGEOM_MESH], own) << "MuJoCo's entry should be back";
+  EXPECT_EQ(own, mjc_Convex);
 }
 
 }  // namespace
