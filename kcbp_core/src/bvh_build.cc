@@ -301,6 +301,8 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     double r = 0;
     for (const auto& v : verts) r = std::max(r, glm::length(v - glm::dvec3(n.center)));
     n.radius = round_up(r + b.cull_slop);
+    for (int a = 0; a < 3; ++a)
+      n.half[a] = round_up(std::max(box_hi[i][a] - double(n.center[a]), double(n.center[a]) - box_lo[i][a]) + b.cull_slop);
     n.vert_first = static_cast<uint32_t>(b.node_vertices.size());
     if (!n.leaf() && !options.inner_vertices) continue;  // vert_count 0: GJK skips this node
     n.vert_count = static_cast<uint32_t>(verts.size());

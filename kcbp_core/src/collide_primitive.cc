@@ -39,6 +39,50 @@ void feature_candidate(const dvec3& f, double r, const Tri& t, const dvec3& n, d
   out.push_back(c);
 }
 
+// Separating-axis culls of the primitive's exact support (support_extent) against a node's
+// box and k slabs, and against one triangle; everything the query needs per axis is computed
+// once per query. Culls only what is farther apart than `sep` (the margin, scaled for the
+// ellipsoid's estimate, plus the float slop), so the triangles that reach the exact work are
+// the same as without them.
+struct PrimitiveCull {
+  const Primitive& prim;
+  glm::dmat3 rt;       // A's directions into the primitive's frame
+  dvec3 center;        // primitive origin, A frame
+  dvec3 axis[3];       // primitive axes, A frame
+  dvec3 half;          // primitive half extents along its axes
+  dvec3 mesh_half;     // primitive support along A's x, y, z
+  double sep;
+  int k;
+  double low[1024];    // (k <= 1024) the primitive's min along A's normal j: n_j . center - h(n_j)
+
+  PrimitiveCull(const MeshBvh& a, const Primitive& p, const detail::RelativePose& f, double separation)
+      : prim(p), rt(glm::transpose(f.rotation)), center(f.translation), half(half_extents(p)), sep(separation), k(a.k()) {
+    for (int i = 0; i < 3; ++i) axis[i] = f.rotation[i], mesh_half[i] = support_extent(p, rt[i]);
+    for (int j = 0; j < k; ++j) low[j] = glm::dot(a.normals[j], center) - support_extent(p, rt * a.normals[j]);
+  }
+
+  bool separates(const BvhNode& n, const float* off) const {
+    const dvec3 c(n.center), e(n.half), d = c - center;
+    for (int i = 0; i < 3; ++i)  // A's axes: the node's box against the primitive's interval
+      if (std::abs(d[i]) > e[i] + mesh_half[i] + sep) return true;
+    for (int i = 0; i < 3; ++i)  // the primitive's axes
+      if (std::abs(glm::dot(axis[i], d)) > half[i] + glm::dot(glm::abs(axis[i]), e) + sep) return true;
+    double worst = -INFINITY;  // A's k normals: the primitive's lowest point above the node's slab
+    for (int j = 0; j < k; ++j) worst = std::max(worst, low[j] - double(off[j]));
+    return worst > sep;
+  }
+
+  // Triangle tp and its unit normal nt, both in the primitive's frame: the primitive's box axes,
+  // then the triangle's plane against the primitive's support (it is symmetric about its origin).
+  bool separates(const Tri& tp, const dvec3& nt) const {
+    for (int i = 0; i < 3; ++i) {
+      const double lo = std::min({tp.v[0][i], tp.v[1][i], tp.v[2][i]}), hi = std::max({tp.v[0][i], tp.v[1][i], tp.v[2][i]});
+      if (lo > half[i] + sep || hi < -half[i] - sep) return true;
+    }
+    return std::abs(glm::dot(nt, tp.v[0])) > support_extent(prim, nt) + sep;
+  }
+};
+
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
@@ -53,7 +97,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, primitive)");
   const double radius = bounding_radius(prim), sep = o.margin + a.cull_slop;
   const dvec3 center = f.translation;  // the primitive's origin in A's frame
-  const glm::vec3 center_f(center);
+  const PrimitiveCull cull(a, prim, f, o.margin * sdf_distance_ratio(prim) + a.cull_slop);
 
   std::vector<Contact> found;  // primitive frame
   uint32_t stack[130];  // depth <= 64
@@ -66,12 +110,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     const dvec3 d = dvec3(n.center) - center;
     const double rr = double(n.radius) + radius + sep;
     if (glm::dot(d, d) > rr * rr) continue;
-    if (o.node_test != NodeTest::kSphere) {
-      const float* off = a.node_offsets(i);
-      float worst = -INFINITY;
-      for (int j = 0, k = a.k(); j < k; ++j) worst = std::max(worst, glm::dot(a.normals_f[j], center_f) - off[j]);
-      if (worst - radius > sep) continue;
-    }
+    if (o.node_test != NodeTest::kSphere && cull.separates(n, a.node_offsets(i))) continue;
     if (!n.leaf()) {
       for (uint32_t c : n.child)
         if (c != kInvalidNode && top < 130) stack[top++] = c;
@@ -83,12 +122,13 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       if (nt_a == dvec3(0.0)) continue;  // zero area: never in contact
       ++out.stats.triangle_tests;
       const Tri ta = detail::triangle(a, tid);
-      const dvec3 c = closest_on_triangle(center, ta);
-      if (glm::length(c - center) > radius + o.margin) continue;
       // Work in the primitive's frame, where its sizes apply.
       Tri tp;
       for (int v = 0; v < 3; ++v) tp.v[v] = f.apply_inverse(ta.v[v]);
-      const dvec3 nt = glm::transpose(f.rotation) * nt_a;
+      const dvec3 nt = cull.rt * nt_a;
+      if (cull.separates(tp, nt)) continue;
+      const dvec3 c = closest_on_triangle(center, ta);
+      if (glm::length(c - center) > radius + o.margin) continue;
       dvec3 x;
       const double dist = min_sdf_on_triangle(prim, tp, x);
       if (dist > o.margin) continue;

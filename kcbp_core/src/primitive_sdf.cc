@@ -116,6 +116,37 @@ double bounding_radius(const Primitive& p) {
   return 0;
 }
 
+double support_extent(const Primitive& p, const dvec3& m) {
+  const dvec3& s = p.size;
+  switch (p.type) {
+    case PrimitiveType::kSphere: return s.x * glm::length(m);
+    case PrimitiveType::kCapsule: return std::abs(m.z) * s.y + s.x * glm::length(m);
+    case PrimitiveType::kCylinder: return std::abs(m.z) * s.y + s.x * std::sqrt(m.x * m.x + m.y * m.y);
+    case PrimitiveType::kBox: return std::abs(m.x) * s.x + std::abs(m.y) * s.y + std::abs(m.z) * s.z;
+    case PrimitiveType::kEllipsoid: return glm::length(s * m);
+  }
+  return INFINITY;
+}
+
+dvec3 half_extents(const Primitive& p) {
+  const dvec3& s = p.size;
+  switch (p.type) {
+    case PrimitiveType::kSphere: return dvec3(s.x);
+    case PrimitiveType::kCapsule: return dvec3(s.x, s.x, s.y + s.x);
+    case PrimitiveType::kCylinder: return dvec3(s.x, s.x, s.y);
+    case PrimitiveType::kBox:
+    case PrimitiveType::kEllipsoid: return s;
+  }
+  return dvec3(INFINITY);
+}
+
+double sdf_distance_ratio(const Primitive& p) {
+  // Ellipsoid (sdf_ellipsoid): with g = |x / r| - 1 convex, the distance D from the surface point
+  // nearest x obeys D <= g(x) max(r), while the estimate g / |grad g| >= g min(r).
+  if (p.type == PrimitiveType::kEllipsoid) return std::max({p.size.x, p.size.y, p.size.z}) / std::min({p.size.x, p.size.y, p.size.z});
+  return 1.0;
+}
+
 double primitive_sdf(const Primitive& p, const dvec3& x, dvec3* g) {
   const dvec3& s = p.size;
   switch (p.type) {

@@ -28,6 +28,8 @@ struct BvhNode {
   uint32_t vert_first = 0, vert_count = 0;  // support points node_vertices[vert_first ..); 0: none (no GJK)
   glm::vec3 center{0.f};                // mesh frame; centre of the node's AABB
   float radius = 0.f;                   // bounding sphere about center, rounded up
+  glm::vec3 half{0.f};                  // half extents of the AABB about center, rounded up (+ cull_slop):
+                                        // the box is much tighter than the sphere for flat or long nodes
   bool leaf() const { return child[0] == kInvalidNode; }
 };
 

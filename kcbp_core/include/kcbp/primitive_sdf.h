@@ -15,6 +15,16 @@ namespace kcbp {
 void check_primitive(const Primitive& p);
 // Radius of a sphere about the primitive's origin that holds it.
 double bounding_radius(const Primitive& p);
+// Support function: max over the primitive of dir . x (dir need not be unit). Exact for every
+// type, so culls built on it are as tight as a convex test can be (the bounding sphere is not:
+// a long cylinder's sphere covers a whole cavity).
+double support_extent(const Primitive& p, const glm::dvec3& dir);
+// Half extents of the primitive's own box (its axes): the support along x, y, z.
+glm::dvec3 half_extents(const Primitive& p);
+// The signed distance's worst ratio to the true distance outside: 1 but for the ellipsoid, whose
+// first-order estimate is at least the distance times min(r) / max(r). A cull that skips what is
+// farther than margin * this ratio skips nothing that primitive_sdf would place within the margin.
+double sdf_distance_ratio(const Primitive& p);
 // Signed distance at x (negative inside) and its unit gradient (outward).
 double primitive_sdf(const Primitive& p, const glm::dvec3& x, glm::dvec3* out_gradient = nullptr);
 // min over the triangle of primitive_sdf; out_x the point attaining it.
