@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
       {"ball_torus.xml", nullptr, 0.5},        {"ball_bowl.xml", "ball_bowl_decomposition.xml", 0.5},
       {"mug_peg.xml", "mug_peg_decomposition.xml", 0.5}, {"peg_in_hole.xml", nullptr, 0.3},
       {"bowl_stack.xml", nullptr, 0.5},        {"nut_bolt.xml", nullptr, 0.05},
+      {"mug_hook.xml", "mug_hook_decomposition.xml", 0.5},
   };
   std::vector<Scene> chosen;
   for (int i = 1; i < argc; ++i) {

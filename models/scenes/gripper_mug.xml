@@ -1,17 +1,18 @@
 <!-- The Robotiq 2F-85 (MuJoCo Menagerie robotiq_2f85/2f85.xml: kinematics, inertias, joints,
      tendon, equality constraints and finger actuator unchanged) pointing down on a vertical slide
-     with a position actuator, over the object_sim mug standing on the floor. The gripper pinches
-     the mug's rim wall on the side opposite the handle: one finger inside the mug, one outside.
-     The finger pads collide as their meshes (silicone_pad.stl) through kcbp, and so does the
-     mug; with MuJoCo's hull collision the inner finger cannot enter the mug (the hull closes it).
+     with a position actuator, over the object_sim mug (0.3 kg) standing on the floor with its
+     handle along +y. The fingers close along x across the mug's body (82 mm: the open pads are
+     85.5 mm apart, so the gripper is centred on the mug's axis). The finger pads collide as their
+     meshes (silicone_pad.stl) through kcbp, and so does the mug. (A pinch of the rim wall, one pad
+     inside the mug, does not fit this model: its closed pads stay 5.8 mm apart, the wall is 4.5.)
 
-     Changes from Menagerie: base and base_mount are primitive cylinders/boxes (their meshes are
-     2.8 MB); the links' collision meshes are left out (only the base and the pads collide); the
-     pad boxes are replaced by the silicone pad meshes, with the pad boxes' contact parameters.
+     Changes from Menagerie: base and base_mount are a primitive box and cylinder (their meshes
+     are 2.8 MB); the links' collision meshes are left out (only the base and the pads collide);
+     the pad boxes are replaced by the silicone pad meshes, with the pad boxes' contact parameters.
 
-     Actuators: "lift" is the slide's target height (m, relative to the start, 0 = fingertips
-     about 15 mm above the rim); "fingers_actuator" is Menagerie's (0 open .. 255 closed).
-     The test scripts descend, close, lift. -->
+     Actuators: "lift" is the slide's target height (m, relative to the start, where the pads'
+     bottoms are 10 mm above the rim); "fingers_actuator" is Menagerie's (0 open .. 255 closed).
+     sim_tests/test_manipulation.cc scripts descend 75 mm, close, lift 100 mm in 2 s. -->
 <mujoco model="gripper_mug">
   <compiler angle="radian" meshdir="../meshes" autolimits="true"/>
   <option timestep="0.002" cone="elliptic" impratio="10"/>
