@@ -17,6 +17,34 @@ using detail::IntersectPair;
 using detail::NearPair;
 using detail::RelativePose;
 
+// One mesh's normals seen from the other mesh's frame, as structure-of-arrays floats so that the
+// slab loops vectorise: for the node box of the other mesh (centre c, half extents e, in that
+// mesh's frame) the lowest point along normal j is n_j . c_here - |n_j in there| . e.
+struct SlabFrame {
+  std::vector<float> nx, ny, nz;  // normals in their own mesh's frame
+  std::vector<float> ax, ay, az;  // |normals| rotated into the other mesh's frame
+  void set(const MeshBvh& m, const glm::dmat3& into_other) {
+    const size_t k = m.normals.size();
+    for (auto* v : {&nx, &ny, &nz, &ax, &ay, &az}) v->resize(k);
+    for (size_t j = 0; j < k; ++j) {
+      const glm::dvec3 r = into_other * m.normals[j];
+      nx[j] = m.normals_f[j].x, ny[j] = m.normals_f[j].y, nz[j] = m.normals_f[j].z;
+      ax[j] = float(std::abs(r.x)), ay[j] = float(std::abs(r.y)), az[j] = float(std::abs(r.z));
+    }
+  }
+  // True when the box (centre c in the slabs' frame, half extents e in its own frame) lies
+  // beyond some slab of `off` by more than sep. Branch-free over j so that it vectorises.
+  bool separates(const float* off, const glm::vec3& c, const glm::vec3& e, float sep) const {
+    const size_t k = nx.size();
+    int any = 0;
+    for (size_t j = 0; j < k; ++j) {
+      const float low = nx[j] * c.x + ny[j] * c.y + nz[j] * c.z - (ax[j] * e.x + ay[j] * e.y + az[j] * e.z);
+      any |= low - off[j] > sep;
+    }
+    return any != 0;
+  }
+};
+
 struct Query {
   const MeshBvh& a;
   const MeshBvh& b;
@@ -27,16 +55,9 @@ struct Query {
   QueryStats& stats;
   std::vector<IntersectPair>& pairs;
   std::vector<NearPair>& near;
-
-  // Sphere of node `n` of mesh m against the slabs of node `node` of mesh `slabs`; centre in
-  // `slabs`' frame. True when some slab separates them by more than sep.
-  static bool slab_separates(const MeshBvh& slabs, uint32_t node, const glm::vec3& c, float r, float sep) {
-    const float* off = slabs.node_offsets(node);
-    const glm::vec3* nf = slabs.normals_f.data();
-    float worst = -INFINITY;
-    for (int j = 0, k = slabs.k(); j < k; ++j) worst = std::max(worst, glm::dot(nf[j], c) - off[j]);
-    return worst - r > sep;
-  }
+  SlabFrame& slabs_a;     // A's normals, |.| in B's frame
+  SlabFrame& slabs_b;     // B's normals, |.| in A's frame
+  glm::mat3 abs_r;        // |f.rotation| in float: B's box extents along A's axes
 
   bool overlap(uint32_t ia, uint32_t ib) {
     ++stats.node_tests;
@@ -46,8 +67,13 @@ struct Query {
     const double rr = double(na.radius) + nb.radius + sep;
     if (glm::dot(d, d) > rr * rr) return false;
     if (o.node_test == NodeTest::kSphere) return true;
-    if (slab_separates(a, ia, glm::vec3(cb), nb.radius, float(sep))) return false;
-    if (slab_separates(b, ib, glm::vec3(f.apply_inverse(ca)), na.radius, float(sep))) return false;
+    // The two boxes along A's axes, then the boxes against the other mesh's k slabs.
+    const float fsep = float(sep);
+    const glm::vec3 ext_b = abs_r * nb.half;  // B's box extents along A's axes
+    for (int i = 0; i < 3; ++i)
+      if (float(std::abs(d[i])) > na.half[i] + ext_b[i] + fsep) return false;
+    if (slabs_a.separates(a.node_offsets(ia), glm::vec3(cb), nb.half, fsep)) return false;
+    if (slabs_b.separates(b.node_offsets(ib), glm::vec3(f.apply_inverse(ca)), na.half, fsep)) return false;
     if (o.node_test == NodeTest::kSlabs || na.vert_count == 0 || nb.vert_count == 0) return true;
     ++stats.gjk_calls;
     PointsSupport sa{&a.node_vertices[na.vert_first], na.vert_count};
@@ -141,7 +167,14 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   std::vector<IntersectPair> pairs;
   std::vector<NearPair> near;
-  Query q{a, b, f, glm::transpose(f.rotation), o.margin + a.cull_slop + b.cull_slop, o, out.stats, pairs, near};
+  thread_local SlabFrame slabs_a, slabs_b;  // per thread: queries run concurrently, each on its own
+  slabs_a.set(a, glm::transpose(f.rotation));
+  slabs_b.set(b, f.rotation);
+  glm::mat3 abs_r;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) abs_r[c][r] = float(std::abs(f.rotation[c][r]));
+  Query q{a, b, f, glm::transpose(f.rotation), o.margin + a.cull_slop + b.cull_slop, o, out.stats, pairs, near,
+          slabs_a, slabs_b, abs_r};
   q.run();
   out.intersect = !pairs.empty();
   if (o.want_pairs)
