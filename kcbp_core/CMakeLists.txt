@@ -19,6 +19,7 @@ add_library(kcbp_core STATIC
   src/collide_primitive.cc
   src/contact_reduce.cc
   src/mesh_contacts.cc
+  src/patch_normal.cc
   src/primitive_sdf.cc
   src/triangle_tests.cc
 )

@@ -50,6 +50,13 @@ double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, doub
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
                             const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out);
 
+// The patch normal (A frame, from A to B): among `mean_normal` and the face normals of the patch's
+// cut triangles, the direction along which the lens points (the local intersection) are thinnest;
+// *out_width gets that thickness. See patch_normal.cc.
+glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+                              const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens,
+                              const glm::dvec3& mean_normal, double* out_width);
+
 // Writes the reduced contacts of `candidates` (A frame) into result in the world frame.
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
                      double spacing, CollideResult& result);

@@ -10,8 +10,9 @@
 //   depth   per inside vertex, a ray along the patch normal to the other surface (the exit):
 //           contact at the middle of that chord, distance minus its length.
 // Vertex depths grow from zero as a vertex enters, so contacts change continuously with pose. A
-// patch with no vertex inside (shallow crossing of large triangles) gives touching contacts at
-// the curve's segment midpoints.
+// patch with no vertex inside (two large faces crossing) gives contacts at the curve's segment
+// midpoints, as deep as the lens is thick along the normal.
+// The normal is then refined: the thinnest direction of the patch's lens (patch_normal.cc).
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -145,6 +146,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
   const double scale = std::max(a.length_scale, b.length_scale);
   const glm::dmat3 rt = glm::transpose(f.rotation);
   std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
+  std::vector<glm::dvec3> lens;
   std::vector<double> key;
 
   for (size_t pid = 0; pid < patches.size(); ++pid) {
@@ -160,15 +162,22 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     glm::dvec3 n = glm::length(sum) > 1e-9 * glm::length(sum_a) ? sum : sum_a;
     if (!(glm::length(n) > 0)) n = glm::dvec3(0, 0, 1);  // every cut triangle degenerate: any unit vector
     n = glm::normalize(n);  // |n| > 0 checked above
+    in_b.clear(), in_a.clear();
+    inside_vertices(b, true, f, a, pairs, patch, cut_b, in_b);
+    inside_vertices(a, false, f, b, pairs, patch, cut_a, in_a);
+    // The lens of this patch; its thinnest face-normal direction replaces the mean normal.
+    lens.clear();
+    for (uint32_t pi : patch) lens.push_back(pairs[pi].p), lens.push_back(pairs[pi].q);
+    for (const auto& v : in_b) lens.push_back(v.second);
+    for (const auto& v : in_a) lens.push_back(v.second);
+    double thickness = 0.0;
+    n = thinnest_direction(a, b, f, pairs, patch, lens, n, &thickness);
     double cmin = INFINITY, cmax = -INFINITY;
     for (uint32_t pi : patch)
       for (const glm::dvec3& c : {pairs[pi].p, pairs[pi].q}) cmin = std::min(cmin, glm::dot(n, c)), cmax = std::max(cmax, glm::dot(n, c));
     const double reach = 2 * glm::length(hi - lo) + 1e-6 * scale;  // rays longer than the patch's size would leave it
 
     size_t produced = 0;
-    in_b.clear(), in_a.clear();
-    inside_vertices(b, true, f, a, pairs, patch, cut_b, in_b);
-    inside_vertices(a, false, f, b, pairs, patch, cut_a, in_a);
     key.clear();
     for (const auto& v : in_b) key.push_back(cmax - glm::dot(n, v.second));
     pick(in_b, key);
@@ -204,7 +213,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
         ContactCandidate c;
         c.contact.pos = (pairs[pi].p + pairs[pi].q) * 0.5;
         c.contact.normal = n;
-        c.contact.dist = 0;
+        c.contact.dist = -thickness;  // no vertex inside: the lens's thickness along n is the depth
         c.contact.tri_a = static_cast<int32_t>(pairs[pi].ta);
         c.contact.tri_b = static_cast<int32_t>(pairs[pi].tb);
         c.patch = static_cast<int>(pid);
