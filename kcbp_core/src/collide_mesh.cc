@@ -1,6 +1,7 @@
 // Mesh against mesh: simultaneous descent of the two BVHs in A's frame, node pairs culled by
-// bounding spheres, then each node's sphere against the other's k slabs, then GJK between the
-// two k-CBPs; leaf pairs by exact triangle-triangle tests.
+// bounding spheres, then the two node boxes along A's axes, then each node's box against the
+// other's k slabs, then GJK between the two k-CBPs where both have support points (inner nodes
+// built with inner_vertices); leaf pairs by per-triangle box tests and exact triangle-triangle tests.
 #include <algorithm>
 #include <cmath>
 
@@ -74,7 +75,9 @@ struct Query {
       if (float(std::abs(d[i])) > na.half[i] + ext_b[i] + fsep) return false;
     if (slabs_a.separates(a.node_offsets(ia), glm::vec3(cb), nb.half, fsep)) return false;
     if (slabs_b.separates(b.node_offsets(ib), glm::vec3(f.apply_inverse(ca)), na.half, fsep)) return false;
-    if (o.node_test == NodeTest::kSlabs || na.vert_count == 0 || nb.vert_count == 0) return true;
+    // Leaf pairs skip GJK: the per-triangle box tests of leaf_pair cull as much for less
+    // (measured: peg_in_hole -17%, ball_torus -13%, bowl_stack +4% query time).
+    if (o.node_test == NodeTest::kSlabs || (na.leaf() && nb.leaf()) || na.vert_count == 0 || nb.vert_count == 0) return true;
     ++stats.gjk_calls;
     PointsSupport sa{&a.node_vertices[na.vert_first], na.vert_count};
     Transformed<PointsSupport> sb{{&b.node_vertices[nb.vert_first], nb.vert_count}, f.rotation, f.translation};
@@ -85,27 +88,58 @@ struct Query {
     return gjk(sa, sb, in).status != GjkStatus::kSeparated;
   }
 
-  // Returns true when the query may stop (boolean and a pair was found).
+  // Returns true when the query may stop (boolean and a pair was found). Before the exact
+  // tests, each triangle's box is tested against the other leaf's box and then against the
+  // other triangle's box (all within sep): most triangle pairs of two touching leaves are far
+  // apart, and these tests cost a few compares where tri_tri_intersect costs two crosses.
   bool leaf_pair(uint32_t ia, uint32_t ib) {
     const BvhNode &na = a.nodes[ia], &nb = b.nodes[ib];
-    Tri tb[RTC_MAX_LEAF];
-    for (uint32_t j = 0; j < nb.count; ++j) tb[j] = detail::triangle(b, b.leaf_triangles[nb.first + j], f);
+    struct Kept { Tri t; glm::dvec3 lo, hi; uint32_t id; };
+    Kept kb[kMaxLeaf], ka[kMaxLeaf];
+    int nkb = 0, nka = 0;
+    const glm::dvec3 ca(na.center), ea = glm::dvec3(na.half) + sep;
+    for (uint32_t j = 0; j < nb.count; ++j) {
+      Kept& k = kb[nkb];
+      k.id = b.leaf_triangles[nb.first + j];
+      k.t = detail::triangle(b, k.id, f);
+      k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]), k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]);
+      nkb += !box_apart(k.lo, k.hi, ca - ea, ca + ea);
+    }
+    if (nkb == 0) return false;
+    // A's triangles against B's leaf box, along B's axes (the columns of f.rotation).
+    const glm::dvec3 cb = f.apply(glm::dvec3(nb.center)), eb = glm::dvec3(nb.half) + sep;
     for (uint32_t i = 0; i < na.count; ++i) {
-      const uint32_t ta_id = a.leaf_triangles[na.first + i];
-      const Tri ta = detail::triangle(a, ta_id);
-      for (uint32_t j = 0; j < nb.count; ++j) {
+      Kept& k = ka[nka];
+      k.id = a.leaf_triangles[na.first + i];
+      k.t = detail::triangle(a, k.id);
+      bool apart = false;
+      for (int axis = 0; axis < 3 && !apart; ++axis) {
+        const glm::dvec3& u = f.rotation[axis];
+        const double p0 = glm::dot(u, k.t.v[0] - cb), p1 = glm::dot(u, k.t.v[1] - cb), p2 = glm::dot(u, k.t.v[2] - cb);
+        apart = std::min({p0, p1, p2}) > eb[axis] || std::max({p0, p1, p2}) < -eb[axis];
+      }
+      if (apart) continue;
+      k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]) - sep, k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]) + sep;
+      ++nka;
+    }
+    for (int i = 0; i < nka; ++i) {
+      for (int j = 0; j < nkb; ++j) {
+        if (box_apart(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi)) continue;
         ++stats.triangle_tests;
-        const uint32_t tb_id = b.leaf_triangles[nb.first + j];
         TriTriOutput seg;
-        if (tri_tri_intersect(ta, tb[j], &seg)) {
-          pairs.push_back({ta_id, tb_id, seg.p, seg.q});
+        if (tri_tri_intersect(ka[i].t, kb[j].t, &seg)) {
+          pairs.push_back({ka[i].id, kb[j].id, seg.p, seg.q});
           if (o.boolean_only) return true;
           continue;
         }
-        if (o.margin > 0 && pairs.empty()) near_pair(ta_id, ta, tb_id, tb[j]);
+        if (o.margin > 0 && pairs.empty()) near_pair(ka[i].id, ka[i].t, kb[j].id, kb[j].t);
       }
     }
     return false;
+  }
+
+  static bool box_apart(const glm::dvec3& lo0, const glm::dvec3& hi0, const glm::dvec3& lo1, const glm::dvec3& hi1) {
+    return lo0.x > hi1.x || lo0.y > hi1.y || lo0.z > hi1.z || hi0.x < lo1.x || hi0.y < lo1.y || hi0.z < lo1.z;
   }
 
   void near_pair(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) {
@@ -123,7 +157,7 @@ struct Query {
     if (d2 <= o.margin * o.margin) near.push_back({ta_id, tb_id, pa, pb, std::sqrt(d2)});
   }
 
-  static constexpr uint32_t RTC_MAX_LEAF = 32;  // Embree's cap on primitives per leaf
+  static constexpr uint32_t kMaxLeaf = 32;  // Embree's cap on primitives per leaf
 
   void run() {
     constexpr int kStack = 256;  // depth <= 64 per tree: the stack grows by at most one per level of either

@@ -80,8 +80,9 @@ struct Primitive {
 // How BVH node pairs are culled; each level runs the ones before it first. For benchmarks.
 enum class NodeTest {
   kSphere,  // bounding spheres only
-  kSlabs,   // + each node's bounding sphere against the other node's k slabs
-  kGjk,     // + GJK between the two k-CBPs where both have support points (the default)
+  kSlabs,   // + the node boxes along A's axes, each node's box against the other's k slabs
+  kGjk,     // + GJK between the two k-CBPs where both have support points (the default); leaf
+            //   pairs skip it for per-triangle box tests, measured faster
 };
 
 struct CollideOptions {
