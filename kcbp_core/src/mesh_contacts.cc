@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <unordered_set>
 
 #include <glm/geometric.hpp>
 
@@ -33,53 +32,70 @@ uint32_t find(std::vector<uint32_t>& p, uint32_t i) {
   return i;
 }
 
-struct Side {
-  const MeshBvh* mesh;
-  bool is_b;  // B's points need the relative pose to reach A's frame
+// Membership marks over a mesh's vertices or triangles that clear in O(1): an entry is set when
+// it holds the current generation. Replaces sorted lists with binary search and hash sets, the
+// hot spots of this file; one per thread (thread_local below), so queries on different threads
+// never share one.
+struct Marks {
+  std::vector<uint32_t> gen_of;
+  std::vector<uint32_t> value;  // per entry, valid while marked
+  uint32_t gen = 0;
+  void clear(size_t n) {
+    if (gen_of.size() < n) gen_of.resize(n, 0), value.resize(n, 0);
+    if (++gen == 0) std::fill(gen_of.begin(), gen_of.end(), 0), gen = 1;  // wrapped: every entry unmarked
+  }
+  bool has(uint32_t i) const { return gen_of[i] == gen; }
+  bool insert(uint32_t i) {  // true when i was not marked
+    if (gen_of[i] == gen) return false;
+    gen_of[i] = gen;
+    return true;
+  }
 };
 
-// Sorted unique welded vertices of the cut triangles of one mesh.
-std::vector<uint32_t> cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs, bool b_side) {
-  std::vector<uint32_t> v;
-  v.reserve(pairs.size() * 3);
+struct Scratch {
+  Marks cut_a, cut_b;  // welded vertices of the cut triangles, per mesh
+  Marks seen, votes;   // per patch and side: flood membership; a seed's "inside on every cut" vote
+  Marks tri_a, tri_b;  // per triangle: the first pair that cuts it (patch building)
+  std::vector<uint32_t> parent, seeds, queue;
+};
+
+void mark_cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs, bool b_side, Marks& cut) {
+  cut.clear(m.vertices.size());
   for (const auto& p : pairs)
-    for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) v.push_back(m.weld[x]);
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
+    for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) cut.insert(m.weld[x]);
 }
 
 // Vertices (welded, with A-frame positions) of `m` inside the other mesh near this patch.
 void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const MeshBvh& other,
                      const std::vector<IntersectPair>& pairs, const std::vector<uint32_t>& patch,
-                     const std::vector<uint32_t>& cut, std::vector<std::pair<uint32_t, glm::dvec3>>& out) {
+                     const Marks& cut, Scratch& sc, std::vector<std::pair<uint32_t, glm::dvec3>>& out) {
   auto pos = [&](uint32_t v) { return b_side ? f.apply(m.vertices[v]) : m.vertices[v]; };
   // Votes of each seed: inside when on the inner side of every cut through its triangles.
-  std::vector<std::pair<uint32_t, int>> votes;
+  Marks& votes = sc.votes;
+  votes.clear(m.vertices.size());
+  sc.seeds.clear();
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
     const glm::dvec3 n_other = b_side ? other.triangle_normals[p.ta] : f.rotation * other.triangle_normals[p.tb];
     for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) {
       const uint32_t w = m.weld[x];
-      const double s = glm::dot(n_other, pos(w) - p.p);
-      votes.push_back({w, s < 0 ? 1 : 0});
+      const uint32_t in = glm::dot(n_other, pos(w) - p.p) < 0 ? 1 : 0;
+      if (votes.insert(w)) votes.value[w] = in, sc.seeds.push_back(w);
+      else votes.value[w] &= in;
     }
   }
-  std::sort(votes.begin(), votes.end());
-  std::unordered_set<uint32_t> seen;
-  std::vector<uint32_t> queue;
-  for (size_t i = 0; i < votes.size();) {
-    size_t j = i;
-    bool all_in = true;
-    for (; j < votes.size() && votes[j].first == votes[i].first; ++j) all_in &= votes[j].second == 1;
-    if (all_in) queue.push_back(votes[i].first), seen.insert(votes[i].first);
-    i = j;
-  }
+  std::sort(sc.seeds.begin(), sc.seeds.end());  // seeds in vertex order: the flood's order, so ties resolve alike
+  Marks& seen = sc.seen;
+  seen.clear(m.vertices.size());
+  std::vector<uint32_t>& queue = sc.queue;
+  queue.clear();
+  for (uint32_t w : sc.seeds)
+    if (votes.value[w]) queue.push_back(w), seen.insert(w);
   for (size_t qi = 0; qi < queue.size() && queue.size() < kMaxFlood; ++qi) {
     const uint32_t v = queue[qi];
     for (uint32_t e = m.adj_begin[v]; e < m.adj_begin[v + 1]; ++e) {
       const uint32_t w = m.adj[e];
-      if (seen.count(w) || std::binary_search(cut.begin(), cut.end(), w)) continue;  // cut vertices: seeds decide
+      if (seen.has(w) || cut.has(w)) continue;  // cut vertices: seeds decide
       seen.insert(w);
       queue.push_back(w);
     }
@@ -93,7 +109,9 @@ void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<do
   if (in.size() <= kRaysPerSide) return;
   std::vector<uint32_t> order(in.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t i, uint32_t j) { return key[i] > key[j] || (key[i] == key[j] && i < j); });
+  // A strict total order (index breaks ties), so the partial sort keeps exactly what a full sort would.
+  std::partial_sort(order.begin(), order.begin() + kRaysPerSide / 2, order.end(),
+                    [&](uint32_t i, uint32_t j) { return key[i] > key[j] || (key[i] == key[j] && i < j); });
   std::vector<uint32_t> kept(order.begin(), order.begin() + kRaysPerSide / 2);
   std::vector<double> d2(in.size(), INFINITY);
   auto update = [&](uint32_t k) {
@@ -122,16 +140,20 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
                             const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out) {
   const uint32_t np = static_cast<uint32_t>(pairs.size());
   if (np == 0) return;
-  // Patches: union pairs sharing a triangle of A or of B.
-  std::vector<uint32_t> parent(np);
+  thread_local Scratch sc;  // per thread: queries run concurrently
+  // Patches: union pairs sharing a triangle of A or of B (each pair joins the first pair that
+  // cut the same triangle; the partition does not depend on the order of the unions).
+  std::vector<uint32_t>& parent = sc.parent;
+  parent.resize(np);
   std::iota(parent.begin(), parent.end(), 0u);
-  std::vector<uint32_t> idx(np);
-  for (int side = 0; side < 2; ++side) {
-    std::iota(idx.begin(), idx.end(), 0u);
-    auto tri = [&](uint32_t i) { return side == 0 ? pairs[i].ta : pairs[i].tb; };
-    std::sort(idx.begin(), idx.end(), [&](uint32_t i, uint32_t j) { return tri(i) < tri(j); });
-    for (uint32_t i = 1; i < np; ++i)
-      if (tri(idx[i]) == tri(idx[i - 1])) parent[find(parent, idx[i])] = find(parent, idx[i - 1]);
+  sc.tri_a.clear(a.triangles.size()), sc.tri_b.clear(b.triangles.size());
+  for (uint32_t i = 0; i < np; ++i) {
+    for (int side = 0; side < 2; ++side) {
+      Marks& first = side == 0 ? sc.tri_a : sc.tri_b;
+      const uint32_t t = side == 0 ? pairs[i].ta : pairs[i].tb;
+      if (first.insert(t)) first.value[t] = i;
+      else parent[find(parent, i)] = find(parent, first.value[t]);
+    }
   }
   std::vector<std::vector<uint32_t>> patches;
   {
@@ -142,7 +164,8 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       patches[id_of[r]].push_back(i);
     }
   }
-  const std::vector<uint32_t> cut_a = cut_vertices(a, pairs, false), cut_b = cut_vertices(b, pairs, true);
+  mark_cut_vertices(a, pairs, false, sc.cut_a);
+  mark_cut_vertices(b, pairs, true, sc.cut_b);
   const double scale = std::max(a.length_scale, b.length_scale);
   const glm::dmat3 rt = glm::transpose(f.rotation);
   std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
@@ -163,8 +186,8 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     if (!(glm::length(n) > 0)) n = glm::dvec3(0, 0, 1);  // every cut triangle degenerate: any unit vector
     n = glm::normalize(n);  // |n| > 0 checked above
     in_b.clear(), in_a.clear();
-    inside_vertices(b, true, f, a, pairs, patch, cut_b, in_b);
-    inside_vertices(a, false, f, b, pairs, patch, cut_a, in_a);
+    inside_vertices(b, true, f, a, pairs, patch, sc.cut_b, sc, in_b);
+    inside_vertices(a, false, f, b, pairs, patch, sc.cut_a, sc, in_a);
     // The lens of this patch; its thinnest face-normal direction replaces the mean normal.
     lens.clear();
     for (uint32_t pi : patch) lens.push_back(pairs[pi].p), lens.push_back(pairs[pi].q);
