@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include "collision_table.h"
+#include "kcbp/mesh_limits.h"
 #include "support_backend.h"
 
 namespace kcbp::plugin {
@@ -190,6 +191,7 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
     }
     try {
       TriMesh tri = MeshOfGeom(m, g);
+      check_mesh_limits(tri, tri.name);
       MeshBvhOptions options;
       options.k = c.k;
       options.keep = c.keep;

@@ -93,6 +93,7 @@ TriMesh read_mesh(const std::string& path) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path + ": cannot open the file (missing or unreadable)");
+    if (probe.peek() == std::char_traits<char>::eof()) throw InputError(path + ": the file is empty");
   }
   const std::string ext = extension_of(path);
   if (ext == "xyz") {

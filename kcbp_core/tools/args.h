@@ -2,6 +2,7 @@
 #pragma once
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -34,8 +35,11 @@ class Args {
     const std::string s = value(name);
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end || !std::isfinite(v) || v < lo || v > hi)
-      throw InputError("option " + name + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + s + "'");
+    if (s.empty() || *end || !std::isfinite(v) || v < lo || v > hi) {
+      char range[64];
+      std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+      throw InputError("option " + name + " must be a number in " + range + ", got '" + s + "'");
+    }
     return v;
   }
 

@@ -73,7 +73,11 @@ std::unique_ptr<SupportSearch> make_search(const Request& r, size_t work, std::s
   b.backend = r.backend;
   b.gl = r.gl;
   b.work_hint = work;
-  return make_support_search(b, log);
+  try {
+    return make_support_search(b, log);
+  } catch (const InputError& e) {
+    throw InputError(std::string("option --backend: ") + e.what());
+  }
 #else
   if (r.backend == "cpu" || r.backend == "auto") return make_cpu_fast_search();
   if (r.backend == "cpu-reference") return make_cpu_reference_search();

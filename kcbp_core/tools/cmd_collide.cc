@@ -10,6 +10,7 @@
 #include "kcbp/collide.h"
 #include "kcbp/error.h"
 #include "kcbp/mesh_io.h"
+#include "kcbp/mesh_limits.h"
 #include "pose_file.h"
 
 namespace kcbp::cli {
@@ -69,8 +70,12 @@ int run_collide(int argc, char** argv) {
   try {
     const Request r = parse(argc, argv);
     const std::vector<Pose> poses = read_poses(r.poses);
-    const auto a = build_mesh_bvh(read_mesh(r.a), r.bvh);
-    const auto b = build_mesh_bvh(read_mesh(r.b), r.bvh);
+    const TriMesh mesh_a = read_mesh(r.a);
+    check_mesh_limits(mesh_a, r.a);
+    const auto a = build_mesh_bvh(mesh_a, r.bvh);
+    const TriMesh mesh_b = read_mesh(r.b);
+    check_mesh_limits(mesh_b, r.b);
+    const auto b = build_mesh_bvh(mesh_b, r.bvh);
     if (!r.json) {
       const BvhStats sa = bvh_stats(*a), sb = bvh_stats(*b);
       std::printf("# A %s: %zu triangles, %d nodes, depth %d, %.0f bytes/node, build %.2f ms\n", r.a.c_str(), a->triangles.size(),

@@ -9,6 +9,7 @@
 #include "backend.h"
 #include "bindings.h"
 #include "kcbp/error.h"
+#include "kcbp/mesh_limits.h"
 #include "mesh.h"
 
 namespace kcbp::py {
@@ -55,6 +56,7 @@ void bind_mesh(nb::module_& m) {
            [](PyMesh* self, const Points& vertices, const Triangles& faces, int k, std::optional<int> keep, int grid,
               int leaf, const std::string& normals, const std::string& backend, const std::string& name) {
              TriMesh mesh = to_mesh(vertices, faces, name);
+             check_mesh_limits(mesh, name);
              MeshBvhOptions o;
              o.k = k;
              o.keep = keep.value_or(-1);
