@@ -48,4 +48,15 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
     max_contacts. The GIL is released during the query."""
     ra, ta = pose(pose_a)
     rb, tb = pose(pose_b)
-    return _ext._collide(mesh_a, ra, ta, b, rb, tb, float(margin), int(max_contacts), bool(pairs), bool(boolean_only))
+    return _ext._collide(mesh_a, ra, ta, b, rb, tb, _number("margin", margin, float), _number("max_contacts", max_contacts, int),
+                         bool(pairs), bool(boolean_only))
+
+
+def _number(name, value, kind):
+    """float(value) or int(value); anything that is not a number is a ValueError naming the argument."""
+    if isinstance(value, (str, bytes)) or (kind is int and isinstance(value, float) and not value.is_integer()):
+        raise ValueError(f"collide: {name} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
+    try:
+        return kind(value)
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"collide: {name} must be {'an integer' if kind is int else 'a number'}, got {value!r}") from None
