@@ -3,7 +3,7 @@ BUILD ?= build
 PY := .venv/bin/python
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build test demo bench clean
+.PHONY: deps configure build test demo bench harden clean
 
 deps:
 	@scripts/install_deps.sh
@@ -34,6 +34,10 @@ demo: build $(PY_STAMP)
 
 bench: build
 	scripts/bench.sh $(BUILD)
+
+# Sanitizers and fuzzing (issue: hardening): a clang build in build-asan; FUZZ_SECONDS per target.
+harden: deps
+	scripts/harden.sh build-asan
 
 clean:
 	rm -rf $(BUILD) out

@@ -28,4 +28,8 @@ endif()
 set_target_properties(kcbp_collision PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   BUILD_RPATH ${KCBP_MUJOCO_DIR} INSTALL_RPATH ${KCBP_MUJOCO_DIR})
-target_link_options(kcbp_collision PRIVATE -Wl,--no-undefined)
+# Missing symbols fail at link time, not at load. Not under sanitizers: a sanitized shared library
+# takes the sanitizer runtime from the executable that loads it.
+if(NOT KCBP_SANITIZE)
+  target_link_options(kcbp_collision PRIVATE -Wl,--no-undefined)
+endif()

@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 debian_packages=(cmake ninja-build g++ pkg-config python3-venv libcgal-dev libglm-dev libembree-dev
-  libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libgtest-dev)
+  libosmesa6-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgbm1 libgtest-dev
+  clang libclang-rt-14-dev)
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -57,7 +57,8 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
   }
   std::stable_sort(weighted.begin(), weighted.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
   std::vector<glm::dvec3> candidates = {fallback};
-  for (const auto& [w, n] : weighted) {
+  for (const auto& entry : weighted) {
+    const glm::dvec3& n = entry.second;  // a named reference: C++17 lambdas cannot capture bindings
     if (candidates.size() >= kMaxCandidates) break;
     if (std::none_of(candidates.begin(), candidates.end(), [&](const glm::dvec3& c) { return glm::dot(c, n) > kSameDirection; }))
       candidates.push_back(n);

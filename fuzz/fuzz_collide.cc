@@ -1,0 +1,92 @@
+// libFuzzer: BVH queries under arbitrary poses, margins and caps, mesh against mesh and mesh
+// against every primitive. Contacts must be finite, unit-normal, within the cap and the margin.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+
+#include <glm/geometric.hpp>
+
+#include "kcbp/collide.h"
+#include "kcbp/error.h"
+
+namespace {
+
+// A small closed torus and a UV sphere: concave and convex, built once.
+kcbp::TriMesh torus(int nu, int nv, double R, double r) {
+  kcbp::TriMesh m;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+      m.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    }
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const uint32_t a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv, d = i * nv + (j + 1) % nv;
+      m.triangles.push_back({a, b, c}), m.triangles.push_back({a, c, d});
+    }
+  m.name = "torus";
+  return m;
+}
+
+struct Shapes {
+  std::shared_ptr<const kcbp::MeshBvh> ring, ball;
+  Shapes() {
+    kcbp::MeshBvhOptions o;
+    o.k = 14;
+    ring = kcbp::build_mesh_bvh(torus(24, 12, 1.0, 0.3), o);
+    ball = kcbp::build_mesh_bvh(torus(16, 8, 0.3, 0.29), o);  // a fat torus: nearly a ball, still closed
+  }
+};
+
+template <class T>
+T take(const uint8_t*& data, size_t& size) {
+  T v{};
+  if (size >= sizeof(T)) std::memcpy(&v, data, sizeof(T)), data += sizeof(T), size -= sizeof(T);
+  return v;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const Shapes shapes;
+  const uint8_t mode = take<uint8_t>(data, size);
+  kcbp::Pose pa, pb;
+  double q[4], t[3];
+  for (double& x : q) x = take<double>(data, size);
+  for (double& x : t) x = take<double>(data, size);
+  // Quaternion to matrix; a zero or non-finite quaternion gives a non-finite pose, which must be
+  // rejected with InputError, never answered.
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  pb.rotation = glm::dmat3(1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y), 2 * (x * y - w * z),
+                           1 - 2 * (x * x + z * z), 2 * (y * z + w * x), 2 * (x * z + w * y), 2 * (y * z - w * x),
+                           1 - 2 * (x * x + y * y));
+  pb.translation = glm::dvec3(std::fmod(t[0], 4.0), std::fmod(t[1], 4.0), std::fmod(t[2], 4.0));
+  kcbp::CollideOptions o;
+  o.margin = std::fabs(std::fmod(take<double>(data, size), 0.5));
+  o.max_contacts = 1 + take<uint8_t>(data, size) % 50;
+  o.want_pairs = mode & 8;
+  o.boolean_only = mode & 16;
+  kcbp::CollideResult r;
+  try {
+    if ((mode & 7) == 0) {
+      kcbp::collide(*shapes.ring, pa, *shapes.ball, pb, o, r);
+    } else {
+      kcbp::Primitive p;
+      p.type = static_cast<kcbp::PrimitiveType>((mode & 7) % 5);
+      p.size = glm::dvec3(0.05 + std::fabs(std::fmod(t[0] * 7, 0.5)), 0.05 + std::fabs(std::fmod(t[1] * 7, 0.5)),
+                          0.05 + std::fabs(std::fmod(t[2] * 7, 0.5)));
+      kcbp::collide(*shapes.ring, pa, p, pb, o, r);
+    }
+  } catch (const kcbp::InputError&) {
+    return 0;
+  }
+  if (static_cast<int>(r.contacts.size()) > o.max_contacts) __builtin_trap();
+  for (const auto& c : r.contacts) {
+    if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z)) __builtin_trap();
+    if (std::fabs(glm::length(c.normal) - 1.0) > 1e-6) __builtin_trap();
+    if (c.dist > o.margin + 1e-9) __builtin_trap();
+  }
+  return 0;
+}
