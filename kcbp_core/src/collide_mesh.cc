@@ -46,6 +46,22 @@ struct SlabFrame {
   }
 };
 
+// B's vertices in A's frame, transformed on first use: a vertex is shared by about six
+// triangles and a triangle by several leaf pairs, so most lookups hit. One per thread.
+struct VertexCache {
+  std::vector<uint32_t> gen_of;
+  std::vector<glm::dvec3> pos;
+  uint32_t gen = 0;
+  void clear(size_t n) {
+    if (gen_of.size() < n) gen_of.resize(n, 0), pos.resize(n);
+    if (++gen == 0) std::fill(gen_of.begin(), gen_of.end(), 0), gen = 1;  // wrapped: every entry stale
+  }
+  const glm::dvec3& get(const MeshBvh& m, const RelativePose& f, uint32_t v) {
+    if (gen_of[v] != gen) gen_of[v] = gen, pos[v] = f.apply(m.vertices[v]);
+    return pos[v];
+  }
+};
+
 struct Query {
   const MeshBvh& a;
   const MeshBvh& b;
@@ -59,6 +75,7 @@ struct Query {
   SlabFrame& slabs_a;     // A's normals, |.| in B's frame
   SlabFrame& slabs_b;     // B's normals, |.| in A's frame
   glm::mat3 abs_r;        // |f.rotation| in float: B's box extents along A's axes
+  VertexCache& b_in_a;
 
   bool overlap(uint32_t ia, uint32_t ib) {
     ++stats.node_tests;
@@ -101,7 +118,8 @@ struct Query {
     for (uint32_t j = 0; j < nb.count; ++j) {
       Kept& k = kb[nkb];
       k.id = b.leaf_triangles[nb.first + j];
-      k.t = detail::triangle(b, k.id, f);
+      const auto& tv = b.triangles[k.id];
+      k.t = {{b_in_a.get(b, f, tv[0]), b_in_a.get(b, f, tv[1]), b_in_a.get(b, f, tv[2])}};
       k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]), k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]);
       nkb += !box_apart(k.lo, k.hi, ca - ea, ca + ea);
     }
@@ -211,22 +229,27 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   out.stats = QueryStats{};
   check_options(o);
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
-  std::vector<IntersectPair> pairs;
-  std::vector<NearPair> near;
-  thread_local SlabFrame slabs_a, slabs_b;  // per thread: queries run concurrently, each on its own
+  // Scratch per thread (queries run concurrently, each on its own thread's): no heap traffic
+  // once the vectors have grown.
+  thread_local std::vector<IntersectPair> pairs;
+  thread_local std::vector<NearPair> near;
+  thread_local std::vector<ContactCandidate> cands;
+  thread_local VertexCache b_in_a;
+  pairs.clear(), near.clear(), cands.clear();
+  b_in_a.clear(b.vertices.size());
+  thread_local SlabFrame slabs_a, slabs_b;
   slabs_a.set(a, glm::transpose(f.rotation));
   slabs_b.set(b, f.rotation);
   glm::mat3 abs_r;
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) abs_r[c][r] = float(std::abs(f.rotation[c][r]));
   Query q{a, b, f, glm::transpose(f.rotation), o.margin + a.cull_slop + b.cull_slop, o, out.stats, pairs, near,
-          slabs_a, slabs_b, abs_r};
+          slabs_a, slabs_b, abs_r, b_in_a};
   q.run();
   out.intersect = !pairs.empty();
   if (o.want_pairs)
     for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
   if (o.boolean_only) return 0;
-  std::vector<ContactCandidate> cands;
   if (!pairs.empty()) {
     detail::penetration_candidates(a, b, f, pairs, cands);
   } else {
