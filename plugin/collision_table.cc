@@ -8,6 +8,7 @@
 #include "kcbp/collide.h"
 #include "kcbp_collision.h"
 #include "model_build.h"
+#include "separation_cache.h"
 
 namespace kcbp::plugin {
 namespace {
@@ -88,12 +89,24 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   CollideOptions options;
   options.margin = margin;
   options.max_contacts = cap;
-  CollideResult result;
+  // Per thread: scratch that keeps its capacity, and the separation certificates
+  // (separation_cache.h: a skip returns exactly what the query would).
+  thread_local CollideResult result;
+  thread_local SeparationCache apart;
   try {
-    int n = mesh1 ? collide(*bvh1, PoseOfGeom(d, g1), *bvh2, PoseOfGeom(d, g2), options, result)
-                  : collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result);
+    if (!mesh1) {
+      int n = collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result);
+      n = std::min({n, cap, static_cast<int>(result.contacts.size())});
+      return WriteContacts(result, n, /*flip=*/true, con);
+    }
+    const Pose p1 = PoseOfGeom(d, g1), p2 = PoseOfGeom(d, g2);
+    const uint64_t key = SeparationCache::Key(m, g1, g2);
+    const SeparationCache::Relative rel = SeparationCache::RelativeOf(p1, p2);
+    if (apart.StillApart(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, margin)) return 0;
+    int n = collide(*bvh1, p1, *bvh2, p2, options, result);
+    apart.Record(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, result.separation, margin);
     n = std::min({n, cap, static_cast<int>(result.contacts.size())});
-    return WriteContacts(result, n, /*flip=*/!mesh1, con);
+    return WriteContacts(result, n, /*flip=*/false, con);
   } catch (...) {
     // Only a non-finite pose throws: the simulation has diverged and MuJoCo's own checks will
     // report it; no exception may cross into C.

@@ -44,6 +44,14 @@ struct SlabFrame {
     }
     return any != 0;
   }
+  // The largest of those gaps: a lower bound on the distance (the normals are unit). Only run
+  // on a pair that separates, for the query's separation bound.
+  float max_gap(const float* off, const glm::vec3& c, const glm::vec3& e) const {
+    float g = -INFINITY;
+    for (size_t j = 0, k = nx.size(); j < k; ++j)
+      g = std::max(g, nx[j] * c.x + ny[j] * c.y + nz[j] * c.z - (ax[j] * e.x + ay[j] * e.y + az[j] * e.z) - off[j]);
+    return g;
+  }
 };
 
 // B's vertices in A's frame, transformed on first use: a vertex is shared by about six
@@ -76,6 +84,14 @@ struct Query {
   SlabFrame& slabs_b;     // B's normals, |.| in A's frame
   glm::mat3 abs_r;        // |f.rotation| in float: B's box extents along A's axes
   VertexCache& b_in_a;
+  // A lower bound on the distance between the meshes: the least gap over every culled node
+  // pair, triangle and triangle pair (valid when the query finds no contact). Only tracked by
+  // full queries (a boolean one stops early).
+  // Spheres and boxes carry the float slop in their padding; slab offsets and node vertices do
+  // not, so their gaps give up `slop` (a.cull_slop + b.cull_slop).
+  bool track = false;
+  double gap = INFINITY, slop = 0;
+  void bound(double g) { gap = std::min(gap, g); }
 
   bool overlap(uint32_t ia, uint32_t ib) {
     ++stats.node_tests;
@@ -83,18 +99,37 @@ struct Query {
     const glm::dvec3 ca(na.center), cb = f.apply(glm::dvec3(nb.center));
     const glm::dvec3 d = ca - cb;
     const double rr = double(na.radius) + nb.radius + sep;
-    if (glm::dot(d, d) > rr * rr) return false;
+    const glm::vec3 ext_b = abs_r * nb.half;  // B's box extents along A's axes
+    // The boxes' gap along A's axes: a lower bound on the distance (positive when apart).
+    auto box_gap = [&] {
+      float g = -INFINITY;
+      for (int i = 0; i < 3; ++i) g = std::max(g, float(std::abs(d[i])) - (na.half[i] + ext_b[i]));
+      return double(g);
+    };
+    if (glm::dot(d, d) > rr * rr) {
+      if (track) bound(std::max(glm::length(d) - (double(na.radius) + nb.radius), box_gap()));
+      return false;
+    }
     if (o.node_test == NodeTest::kSphere) return true;
     // The two boxes along A's axes, then the boxes against the other mesh's k slabs. Leaf pairs
     // skip the slabs and GJK: the per-triangle box tests of leaf_pair cull as much for less
     // (measured against GJK on the leaves' points: peg_in_hole -17%, ball_torus -13%, bowl_stack +4%).
     const float fsep = float(sep);
-    const glm::vec3 ext_b = abs_r * nb.half;  // B's box extents along A's axes
     for (int i = 0; i < 3; ++i)
-      if (float(std::abs(d[i])) > na.half[i] + ext_b[i] + fsep) return false;
+      if (float(std::abs(d[i])) > na.half[i] + ext_b[i] + fsep) {
+        if (track) bound(box_gap());
+        return false;
+      }
     if (na.leaf() && nb.leaf()) return true;  // slabs there: -3% to -10% query time on the scene pairs
-    if (slabs_a.separates(a.node_offsets(ia), glm::vec3(cb), nb.half, fsep)) return false;
-    if (slabs_b.separates(b.node_offsets(ib), glm::vec3(f.apply_inverse(ca)), na.half, fsep)) return false;
+    if (slabs_a.separates(a.node_offsets(ia), glm::vec3(cb), nb.half, fsep)) {
+      if (track) bound(slabs_a.max_gap(a.node_offsets(ia), glm::vec3(cb), nb.half) - slop);
+      return false;
+    }
+    const glm::vec3 ca_in_b(f.apply_inverse(ca));
+    if (slabs_b.separates(b.node_offsets(ib), ca_in_b, na.half, fsep)) {
+      if (track) bound(slabs_b.max_gap(b.node_offsets(ib), ca_in_b, na.half) - slop);
+      return false;
+    }
     if (o.node_test == NodeTest::kSlabs || na.vert_count == 0 || nb.vert_count == 0) return true;
     ++stats.gjk_calls;
     PointsSupport sa{&a.node_vertices[na.vert_first], na.vert_count};
@@ -103,7 +138,10 @@ struct Query {
     in.initial_direction = d;
     in.separation = sep;
     in.tolerance = 1e-3 * sep;  // sep > 0 (it includes the cull slop)
-    return gjk(sa, sb, in).status != GjkStatus::kSeparated;
+    const GjkOutput g = gjk(sa, sb, in);
+    if (g.status != GjkStatus::kSeparated) return true;
+    if (track) bound(g.lower_bound - slop);
+    return false;
   }
 
   // Returns true when the query may stop (boolean and a pair was found). Before the exact
@@ -122,7 +160,8 @@ struct Query {
       const auto& tv = b.triangles[k.id];
       k.t = {{b_in_a.get(b, f, tv[0]), b_in_a.get(b, f, tv[1]), b_in_a.get(b, f, tv[2])}};
       k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]), k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]);
-      nkb += !box_apart(k.lo, k.hi, ca - ea, ca + ea);
+      if (!box_apart(k.lo, k.hi, ca - ea, ca + ea)) ++nkb;
+      else if (track) bound(box_gap(k.lo, k.hi, ca - ea, ca + ea) + sep);  // ea holds sep
     }
     if (nkb == 0) return false;
     // A's triangles against B's leaf box, along B's axes (the columns of f.rotation).
@@ -135,7 +174,9 @@ struct Query {
       for (int axis = 0; axis < 3 && !apart; ++axis) {
         const glm::dvec3& u = f.rotation[axis];
         const double p0 = glm::dot(u, k.t.v[0] - cb), p1 = glm::dot(u, k.t.v[1] - cb), p2 = glm::dot(u, k.t.v[2] - cb);
-        apart = std::min({p0, p1, p2}) > eb[axis] || std::max({p0, p1, p2}) < -eb[axis];
+        const double g = std::max(std::min({p0, p1, p2}) - eb[axis], -eb[axis] - std::max({p0, p1, p2}));
+        apart = g > 0;
+        if (apart && track) bound(g + sep);  // eb holds sep
       }
       if (apart) continue;
       k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]) - sep, k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]) + sep;
@@ -143,7 +184,10 @@ struct Query {
     }
     for (int i = 0; i < nka; ++i) {
       for (int j = 0; j < nkb; ++j) {
-        if (box_apart(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi)) continue;
+        if (box_apart(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi)) {
+          if (track) bound(box_gap(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi) + sep);  // ka's box holds sep
+          continue;
+        }
         ++stats.triangle_tests;
         TriTriOutput seg;
         if (tri_tri_intersect(ka[i].t, kb[j].t, &seg)) {
@@ -152,9 +196,34 @@ struct Query {
           continue;
         }
         if (o.margin > 0 && pairs.empty()) near_pair(ka[i].id, ka[i].t, kb[j].id, kb[j].t);
+        if (track) bound(triangle_gap(ka[i].id, ka[i].t, kb[j].id, kb[j].t));
       }
     }
     return false;
+  }
+
+  // Largest gap between two boxes along the axes (positive when apart).
+  static double box_gap(const glm::dvec3& lo0, const glm::dvec3& hi0, const glm::dvec3& lo1, const glm::dvec3& hi1) {
+    const glm::dvec3 g = glm::max(lo0 - hi1, lo1 - hi0);
+    return std::max({g.x, g.y, g.z});
+  }
+
+  // A lower bound on the distance between two triangles that do not intersect: the nearest
+  // vertex of one beyond the other's plane, where all three lie beyond it; else the exact
+  // distance. A zero-area triangle never makes a contact, so it bounds nothing.
+  double triangle_gap(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) const {
+    const glm::dvec3 na = a.triangle_normals[ta_id], nb = f.rotation * b.triangle_normals[tb_id];
+    if (na == glm::dvec3(0.0) || b.triangle_normals[tb_id] == glm::dvec3(0.0)) return INFINITY;
+    auto beyond = [](const glm::dvec3& n, const glm::dvec3& p, const Tri& t) {
+      const double s0 = glm::dot(n, t.v[0] - p), s1 = glm::dot(n, t.v[1] - p), s2 = glm::dot(n, t.v[2] - p);
+      if (s0 > 0 && s1 > 0 && s2 > 0) return std::min({s0, s1, s2});
+      if (s0 < 0 && s1 < 0 && s2 < 0) return std::min({-s0, -s1, -s2});
+      return 0.0;
+    };
+    const double g = std::max(beyond(na, ta.v[0], tb), beyond(nb, tb.v[0], ta));
+    if (g > 0) return g;
+    glm::dvec3 pa, pb;
+    return std::sqrt(closest_tri_tri(ta, tb, pa, pb));
   }
 
   static bool box_apart(const glm::dvec3& lo0, const glm::dvec3& hi0, const glm::dvec3& lo1, const glm::dvec3& hi1) {
@@ -228,6 +297,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   out.contacts.clear();
   out.pairs.clear();
   out.stats = QueryStats{};
+  out.separation = 0.0;
   check_options(o);
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   // Scratch per thread (queries run concurrently, each on its own thread's): no heap traffic
@@ -246,6 +316,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     for (int r = 0; r < 3; ++r) abs_r[c][r] = float(std::abs(f.rotation[c][r]));
   Query q{a, b, f, glm::transpose(f.rotation), o.margin + a.cull_slop + b.cull_slop, o, out.stats, pairs, near,
           slabs_a, slabs_b, abs_r, b_in_a};
+  q.track = !o.boolean_only;
+  q.slop = a.cull_slop + b.cull_slop;
   q.run();
   out.intersect = !pairs.empty();
   if (o.want_pairs)
@@ -266,6 +338,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     }
   }
   detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out);
+  // Less the double rounding of the triangle-level bounds.
+  if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
   return static_cast<int>(out.contacts.size());
 }
 

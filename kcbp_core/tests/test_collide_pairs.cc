@@ -111,5 +111,43 @@ TEST(CollidePairs, ShippedPegAndHoleMatchBruteForce) {
   EXPECT_GT(rate, 0.2);
 }
 
+// CollideResult::separation (the plugin skips a pair while its motion stays below it) is a lower
+// bound on the true distance: checked against every triangle pair's exact distance, with a
+// margin and without, and it is large enough to be of use on most separated poses.
+TEST(CollidePairs, SeparationBoundNeverExceedsBruteForceDistance) {
+  const TriMesh ma = test::torus(1.0, 0.3, 16, 10), mb = test::icosphere(2, 0.35);
+  const auto a = build_mesh_bvh(ma, {}), b = build_mesh_bvh(mb, {});
+  std::mt19937 rng(5);
+  CollideResult r;
+  int separated = 0, useful = 0;
+  for (int i = 0; i < 150; ++i) {
+    const Pose pb = random_pose(rng, 1.2);
+    CollideOptions o;
+    o.margin = i % 2 ? 0.0 : 0.02;
+    collide(*a, Pose{}, *b, pb, o, r);
+    if (!r.contacts.empty()) {
+      EXPECT_EQ(r.separation, 0.0);
+      continue;
+    }
+    double d2 = INFINITY;
+    for (const auto& ta_i : ma.triangles) {
+      Tri ta;
+      for (int v = 0; v < 3; ++v) ta.v[v] = ma.vertices[ta_i[v]];
+      for (const auto& tb_i : mb.triangles) {
+        Tri tb;
+        for (int v = 0; v < 3; ++v) tb.v[v] = pb.rotation * mb.vertices[tb_i[v]] + pb.translation;
+        glm::dvec3 p, q;
+        d2 = std::min(d2, closest_tri_tri(ta, tb, p, q));
+      }
+    }
+    ++separated;
+    EXPECT_LE(r.separation, std::sqrt(d2)) << "pose " << i;
+    EXPECT_GT(std::sqrt(d2), o.margin) << "pose " << i;  // no contact: farther than the margin
+    useful += r.separation > 0.25 * std::sqrt(d2);
+  }
+  EXPECT_GT(separated, 30);
+  EXPECT_GT(useful, separated / 3);  // measured: half of the bounds are within 4x of the distance
+}
+
 }  // namespace
 }  // namespace kcbp

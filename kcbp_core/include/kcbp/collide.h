@@ -103,6 +103,11 @@ struct CollideResult {
   std::vector<Contact> contacts;        // at most max_contacts, deepest first
   std::vector<std::pair<int32_t, int32_t>> pairs;  // intersecting triangles, with want_pairs
   QueryStats stats;
+  // Added for temporal coherence: after a mesh-mesh query that is not boolean_only and finds no
+  // contact, a proven lower bound on the distance between the two meshes (the least gap of
+  // everything the query culled); 0 otherwise. While B's points move less than
+  // separation - margin relative to A, the same query again finds no contact.
+  double separation = 0.0;
 };
 
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.

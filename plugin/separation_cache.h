@@ -1,0 +1,89 @@
+// Temporal coherence for mesh pairs that are apart, exact by construction.
+//
+// A mesh-mesh query that finds no contact also proves a lower bound on the two meshes' distance
+// (CollideResult::separation). While B's points have since moved less than separation - margin
+// relative to A, the same query would find no contact again, so the pair is answered without it.
+// A skipped pair therefore returns exactly what the query would (no contacts), whatever the cache
+// holds: results stay bit-identical with the thread pool on or off and through mj_copyData and
+// mj_resetData, and the cache needs no per-mjData state. It lives per thread (no locking); a
+// thread that meets the pair with another mjData's poses only re-proves more often.
+//
+// An entry is valid for the very meshes it was proven on: it holds weak references to their
+// BVHs and compares control blocks, which stay allocated while the entry refers to them, so a
+// new model whose BVH reuses a freed one's address can never match a stale entry.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
+
+#include "kcbp/bvh.h"
+#include "kcbp/collide.h"
+
+namespace kcbp::plugin {
+
+class SeparationCache {
+ public:
+  // The relative pose of B in A's frame (x_A = rotation * x_B + translation).
+  struct Relative {
+    glm::dmat3 rotation{1.0};
+    glm::dvec3 translation{0.0};
+  };
+  static Relative RelativeOf(const Pose& a, const Pose& b) {
+    const glm::dmat3 at = glm::transpose(a.rotation);
+    return {at * b.rotation, at * (b.translation - a.translation)};
+  }
+
+  // True when the pair (key) was proven apart by more than `margin` plus the motion since.
+  bool StillApart(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b,
+                  const Relative& now, double margin) const {
+    auto it = entries_.find(key);
+    if (it == entries_.end()) return false;
+    const Entry& e = it->second;
+    if (!Same(e.a, a) || !Same(e.b, b)) return false;
+    // |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F |x| + |t1 - t0| for every point x of B.
+    double r2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const glm::dvec3 dc = now.rotation[c] - e.pose.rotation[c];
+      r2 += glm::dot(dc, dc);
+    }
+    const double motion = std::sqrt(r2) * e.reach_b + glm::length(now.translation - e.pose.translation);
+    return e.separation - motion > margin * (1 + 1e-12) + 1e-12 * e.separation;  // NaN poses: false
+  }
+
+  // Records the outcome of a query at `pose`: a certificate when it proved the pair apart.
+  void Record(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b,
+              const Relative& pose, double separation, double margin) {
+    if (!(separation > margin)) {
+      entries_.erase(key);
+      return;
+    }
+    if (entries_.size() >= kMaxEntries) entries_.clear();  // many models over a thread's life: start over
+    const BvhNode& root = b->nodes[0];
+    entries_[key] = Entry{a, b, pose, separation, glm::length(glm::dvec3(root.center)) + double(root.radius)};
+  }
+
+  static uint64_t Key(const void* model, int g1, int g2) {
+    return (reinterpret_cast<uintptr_t>(model) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(uint32_t(g1)) << 32 | uint32_t(g2));
+  }
+
+ private:
+  static constexpr size_t kMaxEntries = 1 << 14;
+  struct Entry {
+    std::weak_ptr<const MeshBvh> a, b;
+    Relative pose;
+    double separation = 0;
+    double reach_b = 0;  // bounds |x| over B's points (its root sphere about B's origin)
+  };
+  static bool Same(const std::weak_ptr<const MeshBvh>& w, const std::shared_ptr<const MeshBvh>& s) {
+    return !w.owner_before(s) && !s.owner_before(w);
+  }
+  std::unordered_map<uint64_t, Entry> entries_;
+};
+
+}  // namespace kcbp::plugin
