@@ -192,6 +192,7 @@ struct Query {
         TriTriOutput seg;
         if (tri_tri_intersect(ka[i].t, kb[j].t, &seg)) {
           pairs.push_back({ka[i].id, kb[j].id, seg.p, seg.q});
+          track = false;  // a contact: no separation to prove
           if (o.boolean_only) return true;
           continue;
         }
@@ -242,7 +243,7 @@ struct Query {
     if (lo > o.margin || hi < -o.margin) return;
     glm::dvec3 pa, pb;
     const double d2 = closest_tri_tri(ta, tb, pa, pb);
-    if (d2 <= o.margin * o.margin) near.push_back({ta_id, tb_id, pa, pb, std::sqrt(d2)});
+    if (d2 <= o.margin * o.margin) near.push_back({ta_id, tb_id, pa, pb, std::sqrt(d2)}), track = false;
   }
 
   static constexpr uint32_t kMaxLeaf = 32;  // Embree's cap on primitives per leaf
