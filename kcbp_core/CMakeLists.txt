@@ -2,6 +2,7 @@
 # CGAL is confined to hull_cgal.cc and mesh_io_cgal.cc (each takes ~20 s to compile).
 add_library(kcbp_core STATIC
   src/approx_hull.cc
+  src/convexity.cc
   src/build.cc
   src/halfspace.cc
   src/hull_cgal.cc
@@ -41,7 +42,7 @@ target_link_libraries(kcbp_bench_collide PRIVATE kcbp_core)
 add_executable(kcbp_bench_build bench/bench_build.cc)
 target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
 
-set(KCBP_CORE_TESTS approx_hull build halfspace mesh_io normals sphere_partition support_search)
+set(KCBP_CORE_TESTS approx_hull build convexity halfspace mesh_io normals sphere_partition support_search)
 # collision core
 list(APPEND KCBP_CORE_TESTS collide_pairs collide_contacts)
 if(KCBP_BUILD_TESTS)

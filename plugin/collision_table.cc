@@ -80,6 +80,12 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   if (cap <= 0) return 0;
 
   bool mesh1 = m->geom_type[g1] == mjGEOM_MESH;
+  // Two convex meshes: MuJoCo's hull collision (native CCD/EPA) is exact there, and faster.
+  // Mesh-primitive pairs stay kcbp's even when the mesh is convex: its primitive distance is exact
+  // on the primitive's side, and measured closer to MuJoCo's primitive colliders than MuJoCo's
+  // own mesh path (box mesh vs capsule: 100% against 94% agreement, python -m kcbp.compare).
+  if (config.convex == "mujoco" && mesh1 && build.geom_convex[g1] && build.geom_convex[g2])
+    return original(m, d, con, g1, g2, margin);
   const MeshBvh* bvh1 = mesh1 ? build.geom_bvh[g1].get() : nullptr;
   const MeshBvh* bvh2 = build.geom_bvh[g2].get();
   // A BVH is missing only for pairs the plan ruled out (e.g. mj_geomDistance on geoms whose

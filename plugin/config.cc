@@ -103,6 +103,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
   if (!f.Int("vis_geom", 0, m->ngeom - 1 < 0 ? 0 : static_cast<int>(m->ngeom - 1), &config->vis_geom, {-1}))
     return false;
   if (!f.Bool("verbose", &config->verbose)) return false;
+  if (!f.Choice("convex", {"mujoco", "kcbp"}, &config->convex)) return false;
   return true;
 }
 

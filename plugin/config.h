@@ -9,9 +9,9 @@
 namespace kcbp::plugin {
 
 // Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
-inline constexpr int kNumConfigKeys = 10;
+inline constexpr int kNumConfigKeys = 11;
 inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
-    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose"};
+    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex"};
 
 struct InstanceConfig {
   std::string name;         // instance name from MJCF, used in every message
@@ -28,6 +28,9 @@ struct InstanceConfig {
   int vis_depth = -1;
   int vis_geom = -1;        // draw only this geom id; -1: every geom of the instance
   bool verbose = false;     // log build times to stderr (also env KCBP_VERBOSE=1)
+  // Pairs whose meshes are all convex: "mujoco" hands them to MuJoCo's own convex collision
+  // (exact for convex shapes, and faster); "kcbp" answers them with the BVH like any other.
+  std::string convex = "mujoco";
 
   // The build settings only: two geoms whose build keys are equal share one BVH per mesh.
   std::string BuildKey() const;

@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include "collision_table.h"
+#include "kcbp/convexity.h"
 #include "kcbp/mesh_limits.h"
 #include "support_backend.h"
 
@@ -175,6 +176,8 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
   build->slot = slot;
   int ngeom = static_cast<int>(m->ngeom);
   build->geom_bvh.assign(ngeom, nullptr);
+  build->geom_convex.assign(ngeom, 0);
+  std::map<int, bool> mesh_convex;  // by mesh id: a property of the mesh, whatever the settings
 
   // One BVH per (mesh, build settings): a mesh used by several geoms is built once.
   std::map<std::pair<int, std::string>, std::shared_ptr<const MeshBvh>> built;
@@ -187,11 +190,15 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
     auto found = built.find(id);
     if (found != built.end()) {
       build->geom_bvh[g] = found->second;
+      build->geom_convex[g] = mesh_convex[m->geom_dataid[g]];
       continue;
     }
     try {
       TriMesh tri = MeshOfGeom(m, g);
       check_mesh_limits(tri, tri.name);
+      auto convex = mesh_convex.find(m->geom_dataid[g]);
+      if (convex == mesh_convex.end()) convex = mesh_convex.emplace(m->geom_dataid[g], is_convex_mesh(tri)).first;
+      build->geom_convex[g] = convex->second;
       MeshBvhOptions options;
       options.k = c.k;
       options.keep = c.keep;

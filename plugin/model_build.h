@@ -24,6 +24,7 @@ struct ModelBuild {
   std::vector<int> geom_instance;              // (ngeom) the geom's own kcbp instance, -1: none
   std::vector<int> geom_build_instance;        // (ngeom) instance whose settings built geom_bvh, -1: none
   std::vector<std::shared_ptr<const MeshBvh>> geom_bvh;  // (ngeom) null where kcbp never needs it
+  std::vector<char> geom_convex;               // (ngeom) the geom's mesh is convex (kcbp/convexity.h)
   int meshes_built = 0;                        // distinct (mesh, build settings) pairs
   int64_t triangles_built = 0;
   double build_ms = 0;

@@ -35,8 +35,8 @@ def test_scene_without_plugin_has_none(plugin_loaded):
     assert (without.geom_plugin >= 0).sum() == 0 and without.ngeom == with_k.ngeom
 
 
-def _run(case, poses=1000):
-    ref, kx = case.xml()
+def _run(case, poses=1000, config=None):
+    ref, kx = case.xml(config)
     rec = agreement.run_posed(ref, kx, poses=poses, seed=7, truth=case.truth, uniform_share=case.uniform_share)
     s = agreement.summarize(rec, case.extra_depth, case.extra_angle)
     assert s["poses"] == poses and 0.3 <= s["contact_share"] <= 0.95, s  # the sample has both contacts and misses
@@ -51,10 +51,28 @@ CORE_FAULT = pytest.mark.xfail(strict=True, reason="collision core: mesh-mesh an
                                                    "differ from MuJoCo's exact answer (see out/report.md)")
 
 
-@CORE_FAULT
 @pytest.mark.parametrize("name", list(_cases("convex")))
 def test_convex_meshes_agree_with_mujoco_hull(plugin_loaded, name):
+    # With the default config convex="mujoco", a pair of convex meshes goes to MuJoCo's own exact
+    # convex collision: this checks that dispatch (convexity detected, the saved function called).
     assert _run(_cases("convex")[name])["agree"] >= 0.99
+
+
+# kcbp's own answer for convex pairs (config convex="kcbp"): the floors are the agreement measured
+# when the patch normal became the lens's thinnest direction (67%, 64%, 48% on 300 poses), so a
+# regression in the core's contacts fails here; the issue's 99% is the strict xfail below.
+CORE_FLOORS = {"sphere400-box (meshes)": 0.55, "box-box (meshes)": 0.55, "cylinder24-sphere400 (meshes)": 0.40}
+
+
+@pytest.mark.parametrize("name", list(CORE_FLOORS))
+def test_kcbp_convex_answer_keeps_its_measured_agreement(plugin_loaded, name):
+    assert _run(_cases("convex")[name], config={"convex": "kcbp"})["agree"] >= CORE_FLOORS[name]
+
+
+@CORE_FAULT
+@pytest.mark.parametrize("name", list(_cases("convex")))
+def test_kcbp_convex_answer_agrees_with_mujoco_hull(plugin_loaded, name):
+    assert _run(_cases("convex")[name], config={"convex": "kcbp"})["agree"] >= 0.99
 
 
 @pytest.mark.parametrize("name", ["box~mesh vs sphere", "box~mesh vs capsule"])
