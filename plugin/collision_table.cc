@@ -80,11 +80,15 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   if (cap <= 0) return 0;
 
   bool mesh1 = m->geom_type[g1] == mjGEOM_MESH;
-  // Two convex meshes: MuJoCo's hull collision (native CCD/EPA) is exact there, and faster.
-  // Mesh-primitive pairs stay kcbp's even when the mesh is convex: its primitive distance is exact
-  // on the primitive's side, and measured closer to MuJoCo's primitive colliders than MuJoCo's
-  // own mesh path (box mesh vs capsule: 100% against 94% agreement, python -m kcbp.compare).
-  if (config.convex == "mujoco" && mesh1 && build.geom_convex[g1] && build.geom_convex[g2])
+  // Convex meshes where MuJoCo's own convex collision (native CCD/EPA) is exact and faster: a pair
+  // of convex meshes, and a convex mesh against a box, cylinder or ellipsoid, whose edge-edge
+  // contacts need the polytope EPA that kcbp's primitive distance lacks (box mesh vs box: 50%
+  // agreement through kcbp, python -m kcbp.compare --suite primitives). Against a sphere or a
+  // capsule kcbp's closest-point answer is exact and stays (box mesh vs capsule: kcbp 100%,
+  // MuJoCo's mesh path 94% against MuJoCo's own primitive collider).
+  const int t1 = m->geom_type[g1];
+  const bool convex_pair = build.geom_convex[g2] && (mesh1 ? build.geom_convex[g1] : t1 != mjGEOM_SPHERE && t1 != mjGEOM_CAPSULE);
+  if (config.convex == "mujoco" && convex_pair)
     return original(m, d, con, g1, g2, margin);
   const MeshBvh* bvh1 = mesh1 ? build.geom_bvh[g1].get() : nullptr;
   const MeshBvh* bvh2 = build.geom_bvh[g2].get();

@@ -232,9 +232,13 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       out.push_back(c), ++produced;
     }
     if (produced == 0) {
+      // Midway through the lens along n: the crossing points lie on its two ends.
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& x : lens) lo = std::min(lo, glm::dot(n, x)), hi = std::max(hi, glm::dot(n, x));
       for (uint32_t pi : patch) {
         ContactCandidate c;
-        c.contact.pos = (pairs[pi].p + pairs[pi].q) * 0.5;
+        const glm::dvec3 mid = (pairs[pi].p + pairs[pi].q) * 0.5;
+        c.contact.pos = mid + n * (0.5 * (lo + hi) - glm::dot(n, mid));
         c.contact.normal = n;
         c.contact.dist = -thickness;  // no vertex inside: the lens's thickness along n is the depth
         c.contact.tri_a = static_cast<int32_t>(pairs[pi].ta);

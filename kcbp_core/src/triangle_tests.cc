@@ -53,9 +53,23 @@ bool coplanar_overlap(const Tri& a, const Tri& b, const dvec3& n, TriTriOutput* 
   for (int i = 0; i < 3; ++i) pa[i] = proj(a.v[i], drop), pb[i] = proj(b.v[i], drop);
   bool hit = false;
   dvec3 where = a.v[0];
+  // The reported point lies in the overlap: where the two edges cross (not an edge's midpoint,
+  // which can be far outside it and would mislead contact depths measured from such points).
   for (int i = 0; i < 3 && !hit; ++i)
-    for (int j = 0; j < 3 && !hit; ++j)
-      if (seg_seg_2d(pa[i], pa[(i + 1) % 3], pb[j], pb[(j + 1) % 3])) hit = true, where = (a.v[i] + a.v[(i + 1) % 3]) * 0.5;
+    for (int j = 0; j < 3 && !hit; ++j) {
+      const P2 p0 = pa[i], p1 = pa[(i + 1) % 3], q0 = pb[j], q1 = pb[(j + 1) % 3];
+      if (!seg_seg_2d(p0, p1, q0, q1)) continue;
+      hit = true;
+      const double o3 = orient(q0, q1, p0), o4 = orient(q0, q1, p1);
+      if (o3 != o4) {
+        const double t = std::clamp(o3 / (o3 - o4), 0.0, 1.0);  // o3 != o4 guards the division
+        where = a.v[i] + t * (a.v[(i + 1) % 3] - a.v[i]);
+      } else {
+        // Collinear edges: an endpoint of one that lies on the other is in the overlap.
+        auto on = [](P2 u, P2 v, P2 r) { return std::min(u.x, v.x) <= r.x && r.x <= std::max(u.x, v.x) && std::min(u.y, v.y) <= r.y && r.y <= std::max(u.y, v.y); };
+        where = on(q0, q1, p0) ? a.v[i] : on(q0, q1, p1) ? a.v[(i + 1) % 3] : on(p0, p1, q0) ? b.v[j] : b.v[(j + 1) % 3];
+      }
+    }
   if (!hit && point_in_tri_2d(pa[0], pb[0], pb[1], pb[2])) hit = true, where = a.v[0];
   if (!hit && point_in_tri_2d(pb[0], pa[0], pa[1], pa[2])) hit = true, where = b.v[0];
   if (hit && out) out->p = out->q = where, out->coplanar = true;

@@ -80,8 +80,17 @@ def test_box_mesh_agrees_with_mujoco_primitives(plugin_loaded, name):
     assert _run(_cases("primitives")[name])["agree"] >= 0.99
 
 
-@CORE_FAULT
-@pytest.mark.parametrize("name", ["sphere~mesh vs box", "box~mesh vs box", "cylinder~mesh vs box"])
+# A convex mesh against a box goes to MuJoCo's convex path (plugin README, config `convex`). Against
+# MuJoCo's primitive box-box collider that path still differs beyond 1e-4 of the size on edge-edge
+# poses (box mesh vs box 50%, cylinder mesh vs box 57%): MuJoCo's two colliders disagree with each
+# other there, so these two stay strict xfails until kcbp answers them better than both.
+MUJOCO_BOX_COLLIDERS_DIFFER = pytest.mark.xfail(strict=True, reason="MuJoCo's convex path and its primitive box collider "
+                                                                   "differ on edge-edge poses")
+
+
+@pytest.mark.parametrize("name", ["sphere~mesh vs box",
+                                  pytest.param("box~mesh vs box", marks=MUJOCO_BOX_COLLIDERS_DIFFER),
+                                  pytest.param("cylinder~mesh vs box", marks=MUJOCO_BOX_COLLIDERS_DIFFER)])
 def test_tessellated_primitives_agree_with_mujoco_primitives(plugin_loaded, name):
     assert _run(_cases("primitives")[name])["agree"] >= 0.99
 

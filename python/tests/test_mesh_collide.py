@@ -20,9 +20,9 @@ def test_mesh_keeps_its_geometry_and_stats(cube):
     assert cube.length_scale == pytest.approx(3 ** 0.5)
 
 
-# Known core fault (found by this test and the harness): face-on-face overlaps give dist 0, not the
-# depth. strict: the test fails as soon as the core is fixed, so the mark cannot outlive the bug.
-@pytest.mark.xfail(strict=True, reason="collision core: overlapping boxes face to face report dist 0")
+# Found by this test and the harness: face-on-face overlaps gave dist 0 (no vertex strictly inside;
+# the coplanar side faces reported a point outside their overlap). Fixed in triangle_tests.cc
+# (coplanar crossing point) and mesh_contacts.cc (lens thickness and mid-lens position).
 def test_overlapping_cubes_give_the_exact_depth_and_normal(cube):
     c = kcbp.collide(cube, None, cube, ([0.9, 0, 0], [1, 0, 0, 0]))
     assert 1 <= len(c) <= 4 and c.intersect
