@@ -14,6 +14,7 @@
 #include "kcbp/bvh.h"
 #include "kcbp/clip_polytope.h"
 #include "kcbp/error.h"
+#include "kcbp/mesh_limits.h"
 #include "kcbp/sphere_partition.h"
 
 namespace kcbp {
@@ -92,6 +93,7 @@ void check_mesh(const TriMesh& mesh, const MeshBvhOptions& o) {
   if (mesh.vertices.size() >= kInvalidNode) throw InputError(what + ": too many vertices");
   if (mesh.triangles.size() >= (1u << 31)) throw InputError(what + ": too many triangles");
   check_finite(mesh.vertices, what);
+  check_mesh_limits(mesh, what);  // beyond float range embree's builder asserts: refuse it here too
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     for (uint32_t v : mesh.triangles[t])
       if (v >= mesh.vertices.size())

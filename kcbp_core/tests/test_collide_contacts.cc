@@ -235,6 +235,14 @@ TEST(BadInput, UnusableMeshesAndOptionsThrow) {
   MeshBvhOptions k3;
   k3.k = 3;
   EXPECT_THROW(build_mesh_bvh(test::icosphere(1), k3), InputError);
+  // Beyond float range embree's builder asserted and aborted the process (found by the bad-input
+  // catalogue): build_mesh_bvh itself must refuse it.
+  TriMesh huge = test::icosphere(1);
+  for (auto& v : huge.vertices) v *= 1e39;
+  EXPECT_THROW(build_mesh_bvh(huge, {}), InputError);
+  TriMesh big = test::icosphere(1);
+  for (auto& v : big.vertices) v *= 1e30;  // inside the supported range
+  EXPECT_NO_THROW(build_mesh_bvh(big, {}));
   const auto a = build_mesh_bvh(test::icosphere(1), {});
   CollideOptions zero;
   zero.max_contacts = 0;
