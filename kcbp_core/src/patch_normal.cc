@@ -27,11 +27,14 @@ constexpr size_t kMaxCandidates = 48;        // distinct directions tried per pa
 constexpr size_t kMaxLensPoints = 1536;      // lens points measured per direction (evenly subsampled)
 constexpr double kSameDirection = 0.99996;   // cos 0.5 deg: candidates closer than this are one
 
-double width_along(const glm::dvec3& n, const std::vector<glm::dvec3>& lens) {
+// The lens's extent along n, or any value above `give_up` once the extent is known to exceed it:
+// a candidate that cannot beat the best so far stops early (the choice is the same).
+double width_along(const glm::dvec3& n, const std::vector<glm::dvec3>& lens, double give_up = INFINITY) {
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& x : lens) {
     const double s = glm::dot(n, x);
     lo = std::min(lo, s), hi = std::max(hi, s);
+    if (hi - lo > give_up) return hi - lo;
   }
   return hi - lo;
 }
@@ -66,7 +69,7 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
   glm::dvec3 best = fallback;
   double best_width = width_along(fallback, lens);
   for (size_t i = 1; i < candidates.size(); ++i) {
-    const double w = width_along(candidates[i], lens);
+    const double w = width_along(candidates[i], lens, best_width);
     if (w < best_width) best_width = w, best = candidates[i];  // strict: the mean normal wins ties
   }
   *out_width = lens.empty() ? 0.0 : best_width;
