@@ -21,10 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-const SupportSearch& default_search() {
-  static const auto search = make_cpu_fast_search();
-  return *search;
-}
 
 void search_supports(const std::vector<glm::dvec3>& points, Polytope& io, const SupportSearch& search) {
   SupportProblem problem;
@@ -218,7 +214,7 @@ BuildResult build_from_normals(const std::vector<glm::dvec3>& points, std::vecto
   BuildResult out;
   out.polytope.normals = std::move(normals);
   auto t0 = Clock::now();
-  search_supports(points, out.polytope, search ? *search : default_search());
+  search_supports(points, out.polytope, search ? *search : default_cpu_search());
   out.timings.search_ms = ms_since(t0);
   t0 = Clock::now();
   intersect_halfspaces(out.polytope, interior_point(points, out.polytope));

@@ -247,8 +247,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     group_begin.push_back(static_cast<uint32_t>(members.size()));
     leaf_ids.push_back(i);
   }
-  static const auto fast = make_cpu_fast_search();
-  const SupportSearch& search = options.search ? *options.search : *fast;
+  const SupportSearch& search = options.search ? *options.search : default_cpu_search();
   SupportProblem problem;
   problem.points = b.vertices.data();
   problem.num_points = b.vertices.size();

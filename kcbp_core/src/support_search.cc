@@ -226,4 +226,9 @@ void validate_support_problem(const SupportProblem& pr) {
 std::unique_ptr<SupportSearch> make_cpu_reference_search() { return std::make_unique<ReferenceSearch>(); }
 std::unique_ptr<SupportSearch> make_cpu_fast_search(unsigned threads) { return std::make_unique<FastSearch>(threads); }
 
+const SupportSearch& default_cpu_search() {
+  static const FastSearch search(0);  // immutable: safe to share between threads
+  return search;
+}
+
 }  // namespace kcbp

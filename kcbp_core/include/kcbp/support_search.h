@@ -47,6 +47,8 @@ std::unique_ptr<SupportSearch> make_cpu_reference_search();
 // Blocked, vectorised (AVX2 where the CPU has it) and multi-threaded; the same answers as the
 // reference. threads = 0 uses every hardware thread.
 std::unique_ptr<SupportSearch> make_cpu_fast_search(unsigned threads = 0);
+// One process-wide fast CPU search (every hardware thread), for callers given no search.
+const SupportSearch& default_cpu_search();
 
 // Checks a problem's shape (null arrays, group offsets out of range, indices past the points).
 void validate_support_problem(const SupportProblem& problem);
