@@ -1,6 +1,7 @@
 // Step time per scene with kcbp, with MuJoCo's hull collision, with MuJoCo's octree SDF
 // (type="sdf") and, where object_sim ships one, with the convex decomposition; and compile time
-// with and without kcbp. Prints one table and the ratios the issue targets.
+// with and without kcbp, with MuJoCo's asset cache warm and cold. Prints one table and the
+// ratios the issue targets.
 //
 // usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
 #include <algorithm>
@@ -39,6 +40,26 @@ Timing Measure(const std::string& path, Variant variant, bool decomposition, dou
   t.ncon = d->ncon;
   t.ok = true;
   return t;
+}
+
+// kcbp keeps its most recently released build for a model compiled again at once (the plugin's
+// compile-time trial mjData): compiling and freeing another small kcbp model replaces it.
+void EvictKcbpBuildCache() {
+  std::string error;
+  ModelPtr m = LoadXmlString(R"(<mujoco><extension><plugin plugin="kcbp.collision"><instance name="k"/></plugin></extension>
+    <asset><mesh name="s" builtin="sphere" params="1"/></asset>
+    <worldbody><geom type="mesh" mesh="s"><plugin instance="k"/></geom></worldbody></mujoco>)", &error);
+  if (m) DataPtr(mj_makeData(m.get()));
+}
+
+// Compile time with MuJoCo's asset cache emptied first: what a program pays the first time it loads
+// the scene (mesh files read and their hulls computed), beside the warm figures above.
+double ColdCompileMs(const std::string& path, Variant variant) {
+  mj_clearCache(mj_getCache());
+  std::string error;
+  double compile_s = 0;
+  ModelPtr m = LoadScene(path, variant, &error, &compile_s);
+  return m ? 1e3 * compile_s : -1.0;
 }
 
 struct Scene {
@@ -84,6 +105,8 @@ int main(int argc, char** argv) {
     Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5));
     Timing dec;
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
+    EvictKcbpBuildCache();
+    const double cold_kcbp = ColdCompileMs(path, Variant::kKcbp), cold_hull = ColdCompileMs(path, Variant::kHull);
     auto row = [&](const char* name, const Timing& t) {
       if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d\n", s.file, name, t.compile_ms, t.step_us, t.ncon);
       else std::printf("%-18s %-14s failed: %s\n", s.file, name, t.error.c_str());
@@ -94,8 +117,9 @@ int main(int argc, char** argv) {
     if (s.decomposition) row("decomposition", dec);
     if (kcbp.ok && hull.ok) {
       char line[256];
-      std::snprintf(line, sizeof line, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull %5.2fx", s.file,
-                    kcbp.step_us / hull.step_us, kcbp.compile_ms / hull.compile_ms);
+      std::snprintf(line, sizeof line, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull %5.2fx (cold cache %5.2fx: %.1f / %.1f ms)",
+                    s.file, kcbp.step_us / hull.step_us, kcbp.compile_ms / hull.compile_ms, cold_kcbp / cold_hull,
+                    cold_kcbp, cold_hull);
       std::string r = line;
       if (sdf.ok) {
         std::snprintf(line, sizeof line, "  step sdf/kcbp %6.1fx  compile sdf/kcbp %5.2fx", sdf.step_us / kcbp.step_us,
