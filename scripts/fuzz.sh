@@ -13,7 +13,7 @@ for bin in "$build"/bin/fuzz_*; do
   target=${bin##*/fuzz_}
   work=$(mktemp -d)
   log=out/fuzz/$target.log
-  "$bin" -max_total_time="$seconds" -max_len=8192 -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
+  "$bin" -seed=1 -max_total_time="$seconds" -max_len=8192 -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
     -artifact_prefix=out/fuzz/"$target"- "$work" "fuzz/corpus/$target" >"$log" 2>&1
   rc=$?
   execs=$(grep -m1 'stat::number_of_executed_units' "$log" | awk '{print $2}')

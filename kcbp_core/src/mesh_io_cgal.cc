@@ -57,21 +57,30 @@ void throw_first_bad_obj_vertex(const std::string& path) {
   throw InputError(path + ": not a valid .obj file (CGAL could not parse it: a face index out of range or a bad line)");
 }
 
-// CGAL 5.5's PLY reader indexes the last element when it meets a "property" line, even before any
-// "element" line (undefined behaviour, found by fuzzing). Check that order in the header first.
+// CGAL 5.5's PLY reader trusts its header: it indexes the last element when it meets a "property"
+// line before any "element" line, and dereferences a null pointer when a vertex coordinate is not
+// a float or a double (both undefined behaviour, found by fuzzing). Check those in the header
+// first; everything else is left to CGAL.
 void check_ply_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string line;
-  bool seen_element = false;
+  std::string line, element;
   for (int n = 1; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (n == 1 && line != "ply") throw InputError(path + ": not a PLY file (the first line is not 'ply')");
     std::istringstream words(line);
     std::string word;
     words >> word;
-    if (word == "element") seen_element = true;
-    if (word == "property" && !seen_element)
-      throw InputError(path + ": bad PLY header: 'property' before any 'element' (line " + std::to_string(n) + ")");
+    if (word == "element") words >> element;
+    if (word == "property") {
+      if (element.empty())
+        throw InputError(path + ": bad PLY header: 'property' before any 'element' (line " + std::to_string(n) + ")");
+      std::string type, name;
+      words >> type >> name;
+      const bool coordinate = element == "vertex" && (type == "x" || type == "y" || type == "z" || name == "x" || name == "y" || name == "z");
+      const bool real = type == "float" || type == "float32" || type == "double" || type == "float64";
+      if (coordinate && !real)
+        throw InputError(path + ": PLY vertex coordinates must be float or double, line " + std::to_string(n) + " says '" + line + "'");
+    }
     if (word == "end_header") return;
   }
   throw InputError(path + ": bad PLY header: no 'end_header'");
