@@ -28,8 +28,21 @@ bool finite(const Pose& p) {
 }
 }  // namespace
 
+// Every query assumes rigid poses (inverse = transpose, normals stay unit): a matrix that is not a
+// rotation would give silently wrong contacts (found by fuzzing with a quaternion whose squares
+// underflow). 1e-6 leaves room for poses accumulated in float.
+bool is_rotation(const glm::dmat3& r) {
+  const glm::dmat3 e = glm::transpose(r) * r - glm::dmat3(1.0);
+  double worst = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) worst = std::max(worst, std::fabs(e[i][j]));
+  return worst <= 1e-6 && glm::determinant(r) > 0;
+}
+
 RelativePose relative_pose(const Pose& a, const Pose& b, const char* what) {
   if (!finite(a) || !finite(b)) throw InputError(std::string(what) + ": pose is not finite (NaN or infinite entry)");
+  if (!is_rotation(a.rotation) || !is_rotation(b.rotation))
+    throw InputError(std::string(what) + ": pose rotation is not a rotation matrix (R^T R != I or det <= 0)");
   RelativePose f;
   const glm::dmat3 at = glm::transpose(a.rotation);  // rotations: inverse = transpose
   f.rotation = at * b.rotation;

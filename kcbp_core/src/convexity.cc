@@ -1,7 +1,9 @@
 #include "kcbp/convexity.h"
 
+#include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstring>
+#include <numeric>
 #include <utility>
 
 #include <glm/geometric.hpp>
@@ -10,26 +12,43 @@
 #include "kcbp/hull.h"
 
 namespace kcbp {
+namespace {
+
+// Representative of each vertex among those at the same exact position (STL and OBJ files often
+// repeat a vertex per face). Sorting keeps it O(n log n) with no per-vertex allocation.
+std::vector<uint32_t> weld_by_position(const std::vector<glm::dvec3>& v) {
+  std::vector<uint32_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0u);
+  auto less = [&](uint32_t a, uint32_t b) {
+    return v[a].x < v[b].x || (v[a].x == v[b].x && (v[a].y < v[b].y || (v[a].y == v[b].y && v[a].z < v[b].z)));
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<uint32_t> rep(v.size());
+  for (size_t i = 0; i < order.size(); ++i)
+    rep[order[i]] = (i > 0 && v[order[i]] == v[order[i - 1]]) ? rep[order[i - 1]] : order[i];
+  return rep;
+}
+
+}  // namespace
 
 bool is_convex_mesh(const TriMesh& mesh, double relative_tolerance) {
   if (mesh.triangles.size() < 4 || !spans_volume(mesh.vertices)) return false;
-  // Weld by exact position: STL and OBJ files often repeat a vertex per face.
-  std::map<std::tuple<double, double, double>, uint32_t> id;
-  std::vector<uint32_t> weld(mesh.vertices.size());
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const auto& v = mesh.vertices[i];
-    weld[i] = id.emplace(std::make_tuple(v.x, v.y, v.z), static_cast<uint32_t>(id.size())).first->second;
-  }
-  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  const std::vector<uint32_t> weld = weld_by_position(mesh.vertices);
+  // Closed and consistently oriented: every directed edge once, and its reverse once.
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  edges.reserve(3 * mesh.triangles.size());
   double volume = 0.0;
   for (const auto& t : mesh.triangles) {
-    for (int e = 0; e < 3; ++e) ++directed[{weld[t[e]], weld[t[(e + 1) % 3]]}];
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
+      if (a != b) edges.push_back({a, b});  // a degenerate triangle's collapsed edge joins nothing
+    }
     volume += glm::dot(mesh.vertices[t[0]], glm::cross(mesh.vertices[t[1]], mesh.vertices[t[2]])) / 6.0;
   }
-  for (const auto& [edge, count] : directed) {
-    if (edge.first == edge.second) continue;  // a degenerate triangle's collapsed edge
-    const auto back = directed.find({edge.second, edge.first});
-    if (count != 1 || back == directed.end() || back->second != 1) return false;
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size(); ++i) {
+    if (i + 1 < edges.size() && edges[i + 1] == edges[i]) return false;  // a directed edge used twice
+    if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(edges[i].second, edges[i].first))) return false;
   }
   const double hull = exact_hull(mesh.vertices, mesh.name.c_str()).volume;  // > 0: spans_volume above
   return std::fabs(std::fabs(volume) - hull) <= relative_tolerance * hull;

@@ -240,6 +240,13 @@ TEST(BadInput, UnusableMeshesAndOptionsThrow) {
   TriMesh huge = test::icosphere(1);
   for (auto& v : huge.vertices) v *= 1e39;
   EXPECT_THROW(build_mesh_bvh(huge, {}), InputError);
+  // A matrix that is not a rotation would transform normals off unit length (found by fuzzing).
+  Pose sheared;
+  sheared.rotation[1][0] = 0.5;
+  CollideResult sheared_result;
+  EXPECT_THROW(collide(*build_mesh_bvh(test::icosphere(1), {}), Pose{}, *build_mesh_bvh(test::icosphere(1), {}), sheared,
+                       CollideOptions{}, sheared_result),
+               InputError);
   TriMesh big = test::icosphere(1);
   for (auto& v : big.vertices) v *= 1e30;  // inside the supported range
   EXPECT_NO_THROW(build_mesh_bvh(big, {}));
