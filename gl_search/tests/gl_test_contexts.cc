@@ -46,12 +46,19 @@ std::vector<GlCombo> all_gl_combos() {
   return out;
 }
 
-std::string combo_test_name(const ::testing::TestParamInfo<GlCombo>& info) {
-  std::string name = info.param.backend.substr(3) + "_" + info.param.context;
+namespace {
+std::string identifier(std::string name) {  // gtest names allow no '-'
   for (char& ch : name)
     if (ch == '-') ch = '_';
   return name;
 }
+}  // namespace
+
+std::string combo_test_name(const ::testing::TestParamInfo<GlCombo>& info) {
+  return identifier(info.param.backend.substr(3) + "_" + info.param.context);
+}
+
+std::string context_test_name(const ::testing::TestParamInfo<std::string>& info) { return identifier(info.param); }
 
 bool missing_gl_allowed() {
   const char* v = std::getenv("KCBP_GL_ALLOW_MISSING");

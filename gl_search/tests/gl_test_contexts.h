@@ -23,6 +23,7 @@ const std::vector<std::string>& gl_backends();
 const std::vector<std::string>& gl_contexts();
 std::vector<GlCombo> all_gl_combos();
 std::string combo_test_name(const ::testing::TestParamInfo<GlCombo>& info);  // "pingpong_egl_device"
+std::string context_test_name(const ::testing::TestParamInfo<std::string>& info);  // "egl_device"
 
 bool missing_gl_allowed();  // KCBP_GL_ALLOW_MISSING=1
 

@@ -38,12 +38,7 @@ TEST_P(GlIsolation, SearchLeavesTheCallersContextCurrentAndUntouched) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryContext, GlIsolation, ::testing::ValuesIn(gl_contexts()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string n = info.param;
-                           for (char& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+                         context_test_name);
 
 }  // namespace
 }  // namespace kcbp::test

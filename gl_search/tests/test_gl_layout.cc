@@ -124,12 +124,7 @@ TEST_P(GpuLayoutGl, DriverOffsetsMatchTheHeader) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryContext, GpuLayoutGl, ::testing::ValuesIn(gl_contexts()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string n = info.param;
-                           for (char& ch : n)
-                             if (ch == '-') ch = '_';
-                           return n;
-                         });
+                         context_test_name);
 
 }  // namespace
 }  // namespace kcbp::test
