@@ -28,6 +28,9 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     if (!(s > 1e-12 * scale))
       throw InputError("half-space intersection: the interior point is not strictly inside plane " + std::to_string(i));
     dual[i] = io.normals[i] / s;
+    if (!std::isfinite(dual[i].x) || !std::isfinite(dual[i].y) || !std::isfinite(dual[i].z))
+      throw InputError("half-space intersection: numerically degenerate (plane " + std::to_string(i) +
+                       " lies within rounding of the interior point: the set is too thin for doubles)");
   }
   ConvexHull hull;
   try {

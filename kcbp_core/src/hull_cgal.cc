@@ -3,6 +3,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <numeric>
@@ -52,6 +53,12 @@ bool spans_volume(const std::vector<glm::dvec3>& points) {
 }
 
 ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
+  // CGAL's exact fallback converts every coordinate to a GMP rational, and GMP raises SIGFPE on a
+  // NaN or an infinity (found by fuzzing: dual points of a set 1e-307 thick overflowed). Refuse
+  // them here, for every caller.
+  for (size_t i = 0; i < points.size(); ++i)
+    if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y) || !std::isfinite(points[i].z))
+      throw InputError(std::string(what) + ": point " + std::to_string(i) + " is not finite");
   if (!spans_volume(points))
     throw InputError(std::string(what) + ": the points span no volume (fewer than 4 affinely independent points: flat, collinear or repeated)");
   std::vector<Point> cgal_points;
