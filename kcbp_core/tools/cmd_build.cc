@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "exit_codes.h"
 #include "json_writer.h"
 #include "kcbp/build.h"
 #include "kcbp/error.h"
@@ -163,15 +164,8 @@ int run_build(int argc, char** argv) {
       if (!r.out.empty()) std::printf("wrote          %s\n", r.out.c_str());
     }
     return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "kcbp build: %s\n", e.what());
-    return 2;
-  } catch (const BackendError& e) {
-    std::fprintf(stderr, "kcbp build: %s\n", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kcbp build: internal error: %s\n", e.what());
-    return 1;
+  } catch (const std::exception&) {
+    return report_current_exception("build");
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "exit_codes.h"
 #include "json_writer.h"
 #include "kcbp/bvh.h"
 #include "kcbp/collide.h"
@@ -124,15 +125,8 @@ int run_collide(int argc, char** argv) {
       }
     }
     return errors ? 2 : 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "kcbp collide: %s\n", e.what());
-    return 2;
-  } catch (const BackendError& e) {
-    std::fprintf(stderr, "kcbp collide: %s\n", e.what());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kcbp collide: internal error: %s\n", e.what());
-    return 1;
+  } catch (const std::exception&) {
+    return report_current_exception("collide");
   }
 }
 
