@@ -8,7 +8,7 @@
 #include "kcbp/collide.h"
 #include "kcbp_collision.h"
 #include "model_build.h"
-#include "separation_cache.h"
+#include "coherence_cache.h"
 
 namespace kcbp::plugin {
 namespace {
@@ -99,10 +99,10 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   CollideOptions options;
   options.margin = margin;
   options.max_contacts = cap;
-  // Per thread: scratch that keeps its capacity, and the separation certificates
-  // (separation_cache.h: a skip returns exactly what the query would).
+  // Per thread: scratch that keeps its capacity, and the coherence certificates
+  // (coherence_cache.h: a cached answer is exactly what the query would return).
   thread_local CollideResult result;
-  thread_local SeparationCache apart;
+  thread_local CoherenceCache coherence;
   try {
     if (!mesh1) {
       int n = collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result);
@@ -110,11 +110,11 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
       return WriteContacts(result, n, /*flip=*/true, con);
     }
     const Pose p1 = PoseOfGeom(d, g1), p2 = PoseOfGeom(d, g2);
-    const uint64_t key = SeparationCache::Key(m, g1, g2);
-    const SeparationCache::Relative rel = SeparationCache::RelativeOf(p1, p2);
-    if (apart.StillApart(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, margin)) return 0;
-    int n = collide(*bvh1, p1, *bvh2, p2, options, result);
-    apart.Record(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, result.separation, margin);
+    const uint64_t key = CoherenceCache::Key(m, g1, g2);
+    const CoherenceCache::Relative rel = CoherenceCache::RelativeOf(p1, p2);
+    if (coherence.StillApart(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, margin)) return 0;
+    int n = collide(*bvh1, p1, *bvh2, p2, options, result, coherence.LeafPairs(key, build.geom_bvh[g1], build.geom_bvh[g2]));
+    coherence.Record(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, result.separation, margin);
     n = std::min({n, cap, static_cast<int>(result.contacts.size())});
     return WriteContacts(result, n, /*flip=*/false, con);
   } catch (...) {

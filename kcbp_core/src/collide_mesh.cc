@@ -76,6 +76,8 @@ struct Query {
   RelativePose f;
   glm::dmat3 rt;          // f.rotation transposed: A directions into B's frame
   double sep;             // cull a node pair only when provably farther apart than this
+  double node_sep;        // the same for inner node tests: sep, or sep + skin when making a LeafPairCache
+  std::vector<std::pair<uint32_t, uint32_t>>* record = nullptr;  // leaf pairs reached, for a LeafPairCache
   const CollideOptions& o;
   QueryStats& stats;
   std::vector<IntersectPair>& pairs;
@@ -98,7 +100,7 @@ struct Query {
     const BvhNode &na = a.nodes[ia], &nb = b.nodes[ib];
     const glm::dvec3 ca(na.center), cb = f.apply(glm::dvec3(nb.center));
     const glm::dvec3 d = ca - cb;
-    const double rr = double(na.radius) + nb.radius + sep;
+    const double rr = double(na.radius) + nb.radius + node_sep;
     const glm::vec3 ext_b = abs_r * nb.half;  // B's box extents along A's axes
     // The boxes' gap along A's axes: a lower bound on the distance (positive when apart).
     auto box_gap = [&] {
@@ -114,7 +116,7 @@ struct Query {
     // The two boxes along A's axes, then the boxes against the other mesh's k slabs. Leaf pairs
     // skip the slabs and GJK: the per-triangle box tests of leaf_pair cull as much for less
     // (measured against GJK on the leaves' points: peg_in_hole -17%, ball_torus -13%, bowl_stack +4%).
-    const float fsep = float(sep);
+    const float fsep = float(node_sep);
     for (int i = 0; i < 3; ++i)
       if (float(std::abs(d[i])) > na.half[i] + ext_b[i] + fsep) {
         if (track) bound(box_gap());
@@ -136,8 +138,8 @@ struct Query {
     Transformed<PointsSupport> sb{{&b.node_vertices[nb.vert_first], nb.vert_count}, f.rotation, f.translation};
     GjkInput in;
     in.initial_direction = d;
-    in.separation = sep;
-    in.tolerance = 1e-3 * sep;  // sep > 0 (it includes the cull slop)
+    in.separation = node_sep;
+    in.tolerance = 1e-3 * node_sep;  // sep > 0 (it includes the cull slop)
     const GjkOutput g = gjk(sa, sb, in);
     if (g.status != GjkStatus::kSeparated) return true;
     if (track) bound(g.lower_bound - slop);
@@ -248,6 +250,13 @@ struct Query {
 
   static constexpr uint32_t kMaxLeaf = 32;  // Embree's cap on primitives per leaf
 
+  // The query again on a LeafPairCache's list (node_sep == sep): the same leaf pairs that run()
+  // would reach now, plus some it would cull, in its order.
+  void run_leaf_pairs(const std::vector<std::pair<uint32_t, uint32_t>>& list) {
+    for (const auto& [ia, ib] : list)
+      if (overlap(ia, ib) && leaf_pair(ia, ib)) return;
+  }
+
   void run() {
     constexpr int kStack = 512;  // depth <= 64 per tree: the stack grows by at most three per level of either
     uint32_t stack[kStack][2];
@@ -259,6 +268,7 @@ struct Query {
       if (!overlap(ia, ib)) continue;
       const BvhNode &na = a.nodes[ia], &nb = b.nodes[ib];
       if (na.leaf() && nb.leaf()) {
+        if (record) record->push_back({ia, ib});
         if (leaf_pair(ia, ib)) return;
         continue;
       }
@@ -290,10 +300,39 @@ void check_options(const CollideOptions& o) {
   if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
 }
 
+// How far B's points have moved relative to A from one relative pose to another: for every x
+// of B, |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F |x| + |t1 - t0|, and |x| <= |c| + r over B's
+// root sphere. NaN for a NaN pose (then no comparison holds).
+double motion_bound(const MeshBvh& b, const glm::dmat3& r0, const glm::dvec3& t0, const glm::dmat3& r1, const glm::dvec3& t1) {
+  double r2 = 0;
+  for (int c = 0; c < 3; ++c) {
+    const glm::dvec3 dc = r1[c] - r0[c];
+    r2 += glm::dot(dc, dc);
+  }
+  const BvhNode& root = b.nodes[0];
+  return std::sqrt(r2) * (glm::length(glm::dvec3(root.center)) + double(root.radius)) + glm::length(t1 - t0);
+}
+
+// The skin of a new LeafPairCache from the motion per query: a thousandth of the smaller mesh
+// (a resting pair keeps its list for good), or three times the motion per query (a moving pair
+// makes a new list every few queries instead of every query), at most a twentieth of the smaller
+// mesh (a larger skin reaches too many leaf pairs to pay).
+double skin_for(const MeshBvh& a, const MeshBvh& b, double motion_per_query) {
+  const double size = std::min(a.length_scale, b.length_scale);
+  const double s = std::max(1e-3 * size, 3 * motion_per_query);
+  return std::isfinite(s) ? std::min(s, 0.05 * size) : 1e-3 * size;
+}
+
+// A list made with a skin this many times what the pair's motion now asks for is remade: it
+// holds many more leaf pairs than a new traversal reaches (a pair that slowed down or came to rest).
+constexpr double kOversizedSkin = 4.0;
+
+constexpr size_t kMaxCachedLeafPairs = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
+
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b, const CollideOptions& o,
-            CollideResult& out) {
+            CollideResult& out, LeafPairCache* cache) {
   out.intersect = false;
   out.contacts.clear();
   out.pairs.clear();
@@ -315,11 +354,34 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   glm::mat3 abs_r;
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) abs_r[c][r] = float(std::abs(f.rotation[c][r]));
-  Query q{a, b, f, glm::transpose(f.rotation), o.margin + a.cull_slop + b.cull_slop, o, out.stats, pairs, near,
-          slabs_a, slabs_b, abs_r, b_in_a};
+  const double sep = o.margin + a.cull_slop + b.cull_slop;
+  Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, b_in_a};
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
-  q.run();
+  if (cache && !o.boolean_only) {
+    const bool same = cache->valid && cache->a == &a && cache->b == &b && cache->margin == o.margin;
+    const double motion = same ? motion_bound(b, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
+    const double step = same ? motion_bound(b, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
+    const double skin = skin_for(a, b, step);
+    cache->last_rotation = f.rotation, cache->last_translation = f.translation;
+    if (same && motion <= cache->skin && cache->skin <= kOversizedSkin * skin) {
+      q.track = false;  // culled pairs are not visited: no separation bound
+      out.stats.from_leaf_cache = true;
+      q.run_leaf_pairs(cache->leaf_pairs);
+    } else {
+      cache->clear();
+      cache->a = &a, cache->b = &b, cache->margin = o.margin;
+      cache->rotation = f.rotation, cache->translation = f.translation;
+      cache->skin = skin;
+      q.node_sep = sep + cache->skin;
+      q.record = &cache->leaf_pairs;
+      q.run();
+      cache->valid = cache->leaf_pairs.size() <= kMaxCachedLeafPairs;
+      if (!cache->valid) cache->leaf_pairs.clear();
+    }
+  } else {
+    q.run();
+  }
   out.intersect = !pairs.empty();
   if (o.want_pairs)
     for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
@@ -340,7 +402,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   }
   detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out);
   // Less the double rounding of the triangle-level bounds.
-  if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
+  if (out.contacts.empty() && pairs.empty() && !out.stats.from_leaf_cache) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
   return static_cast<int>(out.contacts.size());
 }
 

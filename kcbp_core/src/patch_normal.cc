@@ -27,16 +27,35 @@ constexpr size_t kMaxCandidates = 48;        // distinct directions tried per pa
 constexpr size_t kMaxLensPoints = 1536;      // lens points measured per direction (evenly subsampled)
 constexpr double kSameDirection = 0.99996;   // cos 0.5 deg: candidates closer than this are one
 
-// The lens's extent along n, or any value above `give_up` once the extent is known to exceed it:
-// a candidate that cannot beat the best so far stops early (the choice is the same).
-double width_along(const glm::dvec3& n, const std::vector<glm::dvec3>& lens, double give_up = INFINITY) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const auto& x : lens) {
-    const double s = glm::dot(n, x);
-    lo = std::min(lo, s), hi = std::max(hi, s);
-    if (hi - lo > give_up) return hi - lo;
+// The lens (structure of arrays) and its extent along a direction, four independent min/max
+// chains so the loop is not one long dependency; a block of points at a time, then the
+// early exit: a candidate that cannot beat the best so far stops (the choice is the same).
+struct Lens {
+  std::vector<double> x, y, z;
+  size_t size() const { return x.size(); }
+};
+
+double width_along(const glm::dvec3& n, const Lens& lens, double give_up = INFINITY) {
+  constexpr size_t kBlock = 64;
+  double lo[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, hi[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
+  const size_t count = lens.size();
+  const double *px = lens.x.data(), *py = lens.y.data(), *pz = lens.z.data();
+  size_t i = 0;
+  while (i < count) {
+    const size_t end = std::min(count, i + kBlock);
+    for (; i + 4 <= end; i += 4)
+      for (int l = 0; l < 4; ++l) {
+        const double s = n.x * px[i + l] + n.y * py[i + l] + n.z * pz[i + l];
+        lo[l] = std::min(lo[l], s), hi[l] = std::max(hi[l], s);
+      }
+    for (; i < end; ++i) {
+      const double s = n.x * px[i] + n.y * py[i] + n.z * pz[i];
+      lo[0] = std::min(lo[0], s), hi[0] = std::max(hi[0], s);
+    }
+    const double w = std::max({hi[0], hi[1], hi[2], hi[3]}) - std::min({lo[0], lo[1], lo[2], lo[3]});
+    if (w > give_up) return w;
   }
-  return hi - lo;
+  return std::max({hi[0], hi[1], hi[2], hi[3]}) - std::min({lo[0], lo[1], lo[2], lo[3]});
 }
 
 }  // namespace
@@ -44,25 +63,33 @@ double width_along(const glm::dvec3& n, const std::vector<glm::dvec3>& lens, dou
 glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens_in,
                               const glm::dvec3& fallback, double* out_width) {
-  std::vector<glm::dvec3> lens;
+  thread_local Lens lens;  // per thread: queries run concurrently
+  lens.x.clear(), lens.y.clear(), lens.z.clear();
   const size_t stride = std::max<size_t>(1, lens_in.size() / kMaxLensPoints);
-  for (size_t i = 0; i < lens_in.size(); i += stride) lens.push_back(lens_in[i]);
-  // Candidates by the length of intersection curve they carry, longest first: the faces that
-  // dominate the contact are tried before the cap cuts the list.
-  std::vector<std::pair<double, glm::dvec3>> weighted;
-  weighted.reserve(2 * patch.size());
+  for (size_t i = 0; i < lens_in.size(); i += stride) lens.x.push_back(lens_in[i].x), lens.y.push_back(lens_in[i].y), lens.z.push_back(lens_in[i].z);
+  // Candidates by the length of intersection curve they carry, longest first (ties in patch
+  // order): the faces that dominate the contact are tried before the cap cuts the list. Only
+  // the head of that order is needed, so it is sorted a window at a time.
+  struct Weighted { double w; uint32_t order; glm::dvec3 n; };
+  thread_local std::vector<Weighted> weighted;
+  weighted.clear();
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
     const double w = glm::length(p.q - p.p);
     const glm::dvec3 na = a.triangle_normals[p.ta], nb = -(f.rotation * b.triangle_normals[p.tb]);
-    if (na != glm::dvec3(0.0)) weighted.push_back({w, na});
-    if (nb != glm::dvec3(0.0)) weighted.push_back({w, nb});
+    if (na != glm::dvec3(0.0)) weighted.push_back({w, uint32_t(weighted.size()), na});
+    if (nb != glm::dvec3(0.0)) weighted.push_back({w, uint32_t(weighted.size()), nb});
   }
-  std::stable_sort(weighted.begin(), weighted.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  auto longer = [](const Weighted& x, const Weighted& y) { return x.w > y.w || (x.w == y.w && x.order < y.order); };
   std::vector<glm::dvec3> candidates = {fallback};
-  for (const auto& entry : weighted) {
-    const glm::dvec3& n = entry.second;  // a named reference: C++17 lambdas cannot capture bindings
-    if (candidates.size() >= kMaxCandidates) break;
+  size_t sorted = 0;
+  for (size_t i = 0; i < weighted.size() && candidates.size() < kMaxCandidates; ++i) {
+    if (i == sorted) {  // sort the next window of the order
+      const size_t end = std::min(weighted.size(), sorted + 4 * kMaxCandidates);
+      std::partial_sort(weighted.begin() + sorted, weighted.begin() + end, weighted.end(), longer);
+      sorted = end;
+    }
+    const glm::dvec3& n = weighted[i].n;  // a named reference: C++17 lambdas cannot capture bindings
     if (std::none_of(candidates.begin(), candidates.end(), [&](const glm::dvec3& c) { return glm::dot(c, n) > kSameDirection; }))
       candidates.push_back(n);
   }
@@ -72,7 +99,7 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
     const double w = width_along(candidates[i], lens, best_width);
     if (w < best_width) best_width = w, best = candidates[i];  // strict: the mean normal wins ties
   }
-  *out_width = lens.empty() ? 0.0 : best_width;
+  *out_width = lens.size() == 0 ? 0.0 : best_width;
   return best;
 }
 

@@ -133,7 +133,9 @@ TEST(Contacts, DepthChangesContinuouslyWithPose) {
     CollideResult r;
     collide(*a, Pose{}, *b, at({0.001 * i, 0, 1.25}), CollideOptions{}, r);
     ASSERT_FALSE(r.contacts.empty());
-    if (!std::isnan(prev)) EXPECT_NEAR(deepest(r).dist, prev, 0.01) << "step " << i;
+    if (!std::isnan(prev)) {
+      EXPECT_NEAR(deepest(r).dist, prev, 0.01) << "step " << i;
+    }
     prev = deepest(r).dist;
   }
 }

@@ -96,6 +96,7 @@ struct CollideOptions {
 struct QueryStats {
   int node_tests = 0, triangle_tests = 0;
   int gjk_calls = 0;  // node tests that reached GJK
+  bool from_leaf_cache = false;  // the query ran the leaf pairs of a LeafPairCache, no traversal
 };
 
 struct CollideResult {
@@ -110,9 +111,32 @@ struct CollideResult {
   double separation = 0.0;
 };
 
+// Temporal coherence for two meshes near or in contact (a Verlet list): the leaf pairs that a
+// traversal reached with its cull distance enlarged by `skin`, and the relative pose it ran at.
+// While B's points have moved less than `skin` relative to A since then, every leaf pair that
+// the plain traversal would reach is in the list (a node pair culled at margin + skin cannot
+// come within the margin), so the query runs those leaf pairs alone, in the traversal's order:
+// the result is the one the plain query gives, bit for bit (only `stats` and `separation`, which
+// such a query leaves at 0, differ). One cache per ordered pair of BVHs; the caller keeps it
+// with the pair and must not hand it another pair's BVHs (it checks their addresses, which a
+// new BVH may reuse once the old one is freed).
+struct LeafPairCache {
+  const MeshBvh* a = nullptr;
+  const MeshBvh* b = nullptr;
+  glm::dmat3 rotation{1.0};       // B in A's frame when the list was made
+  glm::dvec3 translation{0.0};
+  glm::dmat3 last_rotation{1.0};  // ... and at the last query (its motion per query sizes the skin)
+  glm::dvec3 last_translation{0.0};
+  double margin = -1, skin = 0;
+  std::vector<std::pair<uint32_t, uint32_t>> leaf_pairs;  // (leaf of A, leaf of B), traversal order
+  bool valid = false;
+  void clear() { valid = false, leaf_pairs.clear(); }
+};
+
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
+// With `cache` (not for boolean_only queries), see LeafPairCache.
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b,
-            const CollideOptions& options, CollideResult& out_result);
+            const CollideOptions& options, CollideResult& out_result, LeafPairCache* cache = nullptr);
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& b, const Pose& pose_b,
             const CollideOptions& options, CollideResult& out_result);
 

@@ -1,12 +1,18 @@
-// Temporal coherence for mesh pairs that are apart, exact by construction.
+// Temporal coherence for mesh pairs, exact by construction: two certificates per pair, each of
+// which lets a query skip work that provably finds nothing.
 //
-// A mesh-mesh query that finds no contact also proves a lower bound on the two meshes' distance
-// (CollideResult::separation). While B's points have since moved less than separation - margin
-// relative to A, the same query would find no contact again, so the pair is answered without it.
-// A skipped pair therefore returns exactly what the query would (no contacts), whatever the cache
-// holds: results stay bit-identical with the thread pool on or off and through mj_copyData and
-// mj_resetData, and the cache needs no per-mjData state. It lives per thread (no locking); a
-// thread that meets the pair with another mjData's poses only re-proves more often.
+// Apart: a mesh-mesh query that finds no contact also proves a lower bound on the two meshes'
+// distance (CollideResult::separation). While B's points have since moved less than
+// separation - margin relative to A, the same query would find no contact again, so the pair is
+// answered without it.
+// Near or in contact: the core's LeafPairCache (kcbp/collide.h), the leaf pairs a traversal
+// reached with an enlarged cull distance; while the motion stays within that skin the query runs
+// those leaf pairs alone and returns what the full query would, bit for bit.
+//
+// Either way a cached answer is exactly the query's, whatever the cache holds: results stay
+// bit-identical with the thread pool on or off and through mj_copyData and mj_resetData, and the
+// cache needs no per-mjData state. It lives per thread (no locking); a thread that meets the pair
+// with another mjData's poses only re-proves more often.
 //
 // An entry is valid for the very meshes it was proven on: it holds weak references to their
 // BVHs and compares control blocks, which stay allocated while the entry refers to them, so a
@@ -27,7 +33,7 @@
 
 namespace kcbp::plugin {
 
-class SeparationCache {
+class CoherenceCache {
  public:
   // The relative pose of B in A's frame (x_A = rotation * x_B + translation).
   struct Relative {
@@ -45,7 +51,7 @@ class SeparationCache {
     auto it = entries_.find(key);
     if (it == entries_.end()) return false;
     const Entry& e = it->second;
-    if (!Same(e.a, a) || !Same(e.b, b)) return false;
+    if (!e.apart || !Same(e.a, a) || !Same(e.b, b)) return false;
     // |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F |x| + |t1 - t0| for every point x of B.
     double r2 = 0;
     for (int c = 0; c < 3; ++c) {
@@ -56,16 +62,20 @@ class SeparationCache {
     return e.separation - motion > margin * (1 + 1e-12) + 1e-12 * e.separation;  // NaN poses: false
   }
 
+  // The pair's leaf-pair list for the query to use and update; emptied when the entry held
+  // other meshes.
+  LeafPairCache* LeafPairs(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
+    return &EntryFor(key, a, b).leaves;
+  }
+
   // Records the outcome of a query at `pose`: a certificate when it proved the pair apart.
   void Record(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b,
               const Relative& pose, double separation, double margin) {
-    if (!(separation > margin)) {
-      entries_.erase(key);
-      return;
-    }
-    if (entries_.size() >= kMaxEntries) entries_.clear();  // many models over a thread's life: start over
+    Entry& e = EntryFor(key, a, b);
+    e.apart = separation > margin;
+    if (!e.apart) return;
     const BvhNode& root = b->nodes[0];
-    entries_[key] = Entry{a, b, pose, separation, glm::length(glm::dvec3(root.center)) + double(root.radius)};
+    e.pose = pose, e.separation = separation, e.reach_b = glm::length(glm::dvec3(root.center)) + double(root.radius);
   }
 
   static uint64_t Key(const void* model, int g1, int g2) {
@@ -76,10 +86,21 @@ class SeparationCache {
   static constexpr size_t kMaxEntries = 1 << 14;
   struct Entry {
     std::weak_ptr<const MeshBvh> a, b;
+    bool apart = false;  // the separation certificate below holds
     Relative pose;
     double separation = 0;
     double reach_b = 0;  // bounds |x| over B's points (its root sphere about B's origin)
+    LeafPairCache leaves;
   };
+  Entry& EntryFor(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
+    auto it = entries_.find(key);
+    if (it != entries_.end() && Same(it->second.a, a) && Same(it->second.b, b)) return it->second;
+    if (it == entries_.end() && entries_.size() >= kMaxEntries) entries_.clear();  // many models over a thread's life: start over
+    Entry& e = entries_[key];
+    e = Entry{};
+    e.a = a, e.b = b;
+    return e;
+  }
   static bool Same(const std::weak_ptr<const MeshBvh>& w, const std::shared_ptr<const MeshBvh>& s) {
     return !w.owner_before(s) && !s.owner_before(w);
   }

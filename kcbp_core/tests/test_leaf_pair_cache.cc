@@ -1,0 +1,120 @@
+// A query that runs a LeafPairCache's leaf pairs gives what the plain query gives, bit for bit,
+// along trajectories of concave pairs in contact: resting (the list kept for good), drifting
+// slowly (kept for a while) and jumping (remade every query), with and without a margin.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "kcbp/bvh.h"
+#include "kcbp/collide.h"
+#include "shapes.h"
+
+namespace kcbp {
+namespace {
+
+Pose rotated(double angle, glm::dvec3 axis, glm::dvec3 t) {
+  Pose p;
+  p.rotation = glm::dmat3(glm::rotate(glm::dmat4(1.0), angle, glm::normalize(axis)));
+  p.translation = t;
+  return p;
+}
+
+void expect_same(const CollideResult& plain, const CollideResult& cached, int step) {
+  ASSERT_EQ(plain.intersect, cached.intersect) << "step " << step;
+  ASSERT_EQ(plain.contacts.size(), cached.contacts.size()) << "step " << step;
+  for (size_t i = 0; i < plain.contacts.size(); ++i) {
+    const Contact &p = plain.contacts[i], &c = cached.contacts[i];
+    EXPECT_EQ(p.pos, c.pos) << "step " << step << " contact " << i;
+    EXPECT_EQ(p.normal, c.normal) << "step " << step << " contact " << i;
+    EXPECT_EQ(p.dist, c.dist) << "step " << step << " contact " << i;
+    EXPECT_EQ(p.tri_a, c.tri_a) << "step " << step << " contact " << i;
+    EXPECT_EQ(p.tri_b, c.tri_b) << "step " << step << " contact " << i;
+  }
+  EXPECT_EQ(plain.pairs, cached.pairs) << "step " << step;
+}
+
+struct Trajectory {
+  const char* name;
+  double step;  // translation per query
+};
+
+// A ball seated in a torus ring, then moved along the trajectory with a slow wobble.
+void run(const Trajectory& tr, double margin, int* from_cache) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) - 0.01;  // slightly sunk into the ring
+  LeafPairCache cache;
+  CollideOptions o;
+  o.margin = margin, o.max_contacts = 8, o.want_pairs = true;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  glm::dvec3 t(0, 0, seat);
+  for (int i = 0; i < 200; ++i) {
+    t += tr.step * glm::dvec3(g(rng), g(rng), 0.2 * g(rng));
+    const Pose pb = rotated(0.01 * std::sin(0.05 * i), {1, 2, 3}, t);
+    CollideResult plain, cached;
+    collide(*torus, Pose{}, *ball, pb, o, plain);
+    collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
+    expect_same(plain, cached, i);
+    *from_cache += cached.stats.from_leaf_cache;
+    if (cached.stats.from_leaf_cache) EXPECT_EQ(cached.separation, 0.0);
+    else EXPECT_EQ(cached.separation, plain.separation);
+  }
+}
+
+TEST(LeafPairCache, RestingPairRunsFromTheListAndMatchesThePlainQuery) {
+  int hits = 0;
+  run({"resting", 0.0}, 0.0, &hits);
+  EXPECT_GT(hits, 100);  // the wobble alone may outrun the skin now and then
+}
+
+TEST(LeafPairCache, DriftingPairMatchesThePlainQuery) {
+  int hits = 0;
+  run({"drifting", 2e-4}, 0.0, &hits);
+  EXPECT_GT(hits, 0);
+  EXPECT_LT(hits, 200);
+}
+
+TEST(LeafPairCache, JumpingPairMatchesThePlainQuery) {
+  int hits = 0;
+  run({"jumping", 0.02}, 0.0, &hits);
+  EXPECT_GT(200 - hits, 5);  // the skin grows with the motion, yet a random walk outruns it
+}
+
+TEST(LeafPairCache, MarginQueriesMatchThePlainQuery) {
+  int hits = 0;
+  run({"drifting with margin", 2e-4}, 0.02, &hits);
+  EXPECT_GT(hits, 0);
+}
+
+TEST(LeafPairCache, AnotherPairOrMarginRemakesTheList) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  const auto ball2 = build_mesh_bvh(test::icosphere(2, 0.8), {});
+  const Pose pb = rotated(0.0, {0, 0, 1}, {0, 0, 0.7});
+  LeafPairCache cache;
+  CollideOptions o;
+  CollideResult r;
+  collide(*torus, Pose{}, *ball, pb, o, r, &cache);
+  EXPECT_FALSE(r.stats.from_leaf_cache);
+  collide(*torus, Pose{}, *ball, pb, o, r, &cache);
+  EXPECT_TRUE(r.stats.from_leaf_cache);
+  collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // another B
+  EXPECT_FALSE(r.stats.from_leaf_cache);
+  o.margin = 0.01;
+  collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // another margin
+  EXPECT_FALSE(r.stats.from_leaf_cache);
+  Pose nan_pose = pb;
+  nan_pose.translation.x = NAN;
+  EXPECT_ANY_THROW(collide(*torus, Pose{}, *ball2, nan_pose, o, r, &cache));
+  collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // a NaN pose never validates a list
+  CollideResult plain;
+  collide(*torus, Pose{}, *ball2, pb, o, plain);
+  expect_same(plain, r, 0);
+}
+
+}  // namespace
+}  // namespace kcbp
