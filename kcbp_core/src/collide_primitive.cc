@@ -102,7 +102,12 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   const dvec3 center = f.translation;  // the primitive's origin in A's frame
   const PrimitiveCull cull(a, prim, f, o.margin * sdf_distance_ratio(prim) + a.cull_slop);
 
-  std::vector<Contact> found;  // primitive frame
+  // Scratch per thread (queries run concurrently): no heap traffic once grown.
+  thread_local std::vector<Contact> found;       // primitive frame
+  thread_local std::vector<Contact> found_in_a;  // A's frame (the sphere's contacts)
+  thread_local std::vector<ContactCandidate> cands;
+  found.clear(), found_in_a.clear(), cands.clear();
+  const bool sphere = prim.type == PrimitiveType::kSphere;
   uint32_t stack[130];  // depth <= 64
   int top = 0;
   stack[top++] = 0;
@@ -125,6 +130,27 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       if (nt_a == dvec3(0.0)) continue;  // zero area: never in contact
       ++out.stats.triangle_tests;
       const Tri ta = detail::triangle(a, tid);
+      if (sphere) {
+        // Rotation-invariant, so in A's frame: the triangle's point nearest the centre decides
+        // (measured: a third of ball_bowl's query went to the general path's frame change,
+        // culls and SDF minimisation, which end at this same point for a sphere).
+        if (std::abs(glm::dot(nt_a, center - ta.v[0])) > radius + o.margin) continue;  // the plane alone is too far
+        const dvec3 c = closest_on_triangle(center, ta), v = center - c;
+        const double len = glm::length(v), dist = len - radius;
+        if (dist > o.margin) continue;
+        if (dist <= 0) {
+          out.intersect = true;
+          if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
+          if (o.boolean_only) return 0;
+        }
+        Contact ct;
+        ct.normal = len > 0 ? v / len : nt_a;  // centre on the triangle: out of A's face; len > 0 guards
+        ct.pos = c + ct.normal * (0.5 * dist);
+        ct.dist = dist;
+        ct.tri_a = static_cast<int32_t>(tid);
+        found_in_a.push_back(ct);
+        continue;
+      }
       // Work in the primitive's frame, where its sizes apply.
       Tri tp;
       for (int v = 0; v < 3; ++v) tp.v[v] = f.apply_inverse(ta.v[v]);
@@ -176,13 +202,17 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     }
   }
   if (o.boolean_only) return 0;
-  std::vector<ContactCandidate> cands;
   for (const Contact& c : found) {
     ContactCandidate cc;
     cc.contact = c;
     cc.contact.pos = f.apply(c.pos);
     cc.contact.normal = f.rotation * c.normal;
     if (cc.contact.dist <= 0) out.intersect = true;
+    cands.push_back(cc);
+  }
+  for (const Contact& c : found_in_a) {
+    ContactCandidate cc;
+    cc.contact = c;
     cands.push_back(cc);
   }
   detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, radius), out);
