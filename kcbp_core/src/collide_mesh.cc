@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "coherence.h"
 #include "collide_internal.h"
 #include "kcbp/error.h"
 #include "kcbp/gjk.h"
@@ -300,35 +301,6 @@ void check_options(const CollideOptions& o) {
   if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
 }
 
-// How far B's points have moved relative to A from one relative pose to another: for every x
-// of B, |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F |x| + |t1 - t0|, and |x| <= |c| + r over B's
-// root sphere. NaN for a NaN pose (then no comparison holds).
-double motion_bound(const MeshBvh& b, const glm::dmat3& r0, const glm::dvec3& t0, const glm::dmat3& r1, const glm::dvec3& t1) {
-  double r2 = 0;
-  for (int c = 0; c < 3; ++c) {
-    const glm::dvec3 dc = r1[c] - r0[c];
-    r2 += glm::dot(dc, dc);
-  }
-  const BvhNode& root = b.nodes[0];
-  return std::sqrt(r2) * (glm::length(glm::dvec3(root.center)) + double(root.radius)) + glm::length(t1 - t0);
-}
-
-// The skin of a new LeafPairCache from the motion per query: a thousandth of the smaller mesh
-// (a resting pair keeps its list for good), or three times the motion per query (a moving pair
-// makes a new list every few queries instead of every query), at most a twentieth of the smaller
-// mesh (a larger skin reaches too many leaf pairs to pay).
-double skin_for(const MeshBvh& a, const MeshBvh& b, double motion_per_query) {
-  const double size = std::min(a.length_scale, b.length_scale);
-  const double s = std::max(1e-3 * size, 3 * motion_per_query);
-  return std::isfinite(s) ? std::min(s, 0.05 * size) : 1e-3 * size;
-}
-
-// A list made with a skin this many times what the pair's motion now asks for is remade: it
-// holds many more leaf pairs than a new traversal reaches (a pair that slowed down or came to rest).
-constexpr double kOversizedSkin = 4.0;
-
-constexpr size_t kMaxCachedLeafPairs = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
-
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b, const CollideOptions& o,
@@ -360,11 +332,13 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   q.slop = a.cull_slop + b.cull_slop;
   if (cache && !o.boolean_only) {
     const bool same = cache->valid && cache->a == &a && cache->b == &b && cache->margin == o.margin;
-    const double motion = same ? motion_bound(b, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
-    const double step = same ? motion_bound(b, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
-    const double skin = skin_for(a, b, step);
+    const BvhNode& root_b = b.nodes[0];  // |x| <= |c| + r over B's points
+    const double reach = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);
+    const double motion = same ? detail::motion_bound(reach, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
+    const double step = same ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
+    const double skin = detail::skin_for(std::min(a.length_scale, b.length_scale), step);
     cache->last_rotation = f.rotation, cache->last_translation = f.translation;
-    if (same && motion <= cache->skin && cache->skin <= kOversizedSkin * skin) {
+    if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
       q.track = false;  // culled pairs are not visited: no separation bound
       out.stats.from_leaf_cache = true;
       q.run_leaf_pairs(cache->leaf_pairs);
@@ -376,7 +350,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       q.node_sep = sep + cache->skin;
       q.record = &cache->leaf_pairs;
       q.run();
-      cache->valid = cache->leaf_pairs.size() <= kMaxCachedLeafPairs;
+      cache->valid = cache->leaf_pairs.size() <= detail::kMaxCachedLeafPairs;
       if (!cache->valid) cache->leaf_pairs.clear();
     }
   } else {

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "coherence.h"
 #include "collide_internal.h"
 #include "kcbp/error.h"
 #include "kcbp/primitive_sdf.h"
@@ -42,8 +43,8 @@ void feature_candidate(const dvec3& f, double r, const Tri& t, const dvec3& n, d
 // Separating-axis culls of the primitive's exact support (support_extent) against a node's
 // box and k slabs, and against one triangle; everything the query needs per axis is computed
 // once per query. Culls only what is farther apart than `sep` (the margin, scaled for the
-// ellipsoid's estimate, plus the float slop), so the triangles that reach the exact work are
-// the same as without them.
+// ellipsoid's estimate, plus the float slop; plus the skin when making a LeafPairCache), so the
+// triangles that reach the exact work are the same as without them.
 struct PrimitiveCull {
   const Primitive& prim;
   glm::dmat3 rt;       // A's directions into the primitive's frame
@@ -51,17 +52,16 @@ struct PrimitiveCull {
   dvec3 axis[3];       // primitive axes, A frame
   dvec3 half;          // primitive half extents along its axes
   dvec3 mesh_half;     // primitive support along A's x, y, z
-  double sep;
   int k;
   double low[1024];    // (k <= 1024) the primitive's min along A's normal j: n_j . center - h(n_j)
 
-  PrimitiveCull(const MeshBvh& a, const Primitive& p, const detail::RelativePose& f, double separation)
-      : prim(p), rt(glm::transpose(f.rotation)), center(f.translation), half(half_extents(p)), sep(separation), k(a.k()) {
+  PrimitiveCull(const MeshBvh& a, const Primitive& p, const detail::RelativePose& f)
+      : prim(p), rt(glm::transpose(f.rotation)), center(f.translation), half(half_extents(p)), k(a.k()) {
     for (int i = 0; i < 3; ++i) axis[i] = f.rotation[i], mesh_half[i] = support_extent(p, rt[i]);
     for (int j = 0; j < k; ++j) low[j] = glm::dot(a.normals[j], center) - support_extent(p, rt * a.normals[j]);
   }
 
-  bool separates(const BvhNode& n, const float* off) const {
+  bool separates(const BvhNode& n, const float* off, double sep) const {
     const dvec3 c(n.center), e(n.half), d = c - center;
     for (int i = 0; i < 3; ++i)  // A's axes: the node's box against the primitive's interval
       if (std::abs(d[i]) > e[i] + mesh_half[i] + sep) return true;
@@ -77,7 +77,7 @@ struct PrimitiveCull {
 
   // Triangle tp and its unit normal nt, both in the primitive's frame: the primitive's box axes,
   // then the triangle's plane against the primitive's support (it is symmetric about its origin).
-  bool separates(const Tri& tp, const dvec3& nt) const {
+  bool separates(const Tri& tp, const dvec3& nt, double sep) const {
     for (int i = 0; i < 3; ++i) {
       const double lo = std::min({tp.v[0][i], tp.v[1][i], tp.v[2][i]}), hi = std::max({tp.v[0][i], tp.v[1][i], tp.v[2][i]});
       if (lo > half[i] + sep || hi < -half[i] - sep) return true;
@@ -89,7 +89,7 @@ struct PrimitiveCull {
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
-            const CollideOptions& o, CollideResult& out) {
+            const CollideOptions& o, CollideResult& out, LeafPairCache* cache) {
   out.intersect = false;
   out.contacts.clear();
   out.pairs.clear();
@@ -100,7 +100,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, primitive)");
   const double radius = bounding_radius(prim), sep = o.margin + a.cull_slop;
   const dvec3 center = f.translation;  // the primitive's origin in A's frame
-  const PrimitiveCull cull(a, prim, f, o.margin * sdf_distance_ratio(prim) + a.cull_slop);
+  const PrimitiveCull cull(a, prim, f);
+  const double cull_sep = o.margin * sdf_distance_ratio(prim) + a.cull_slop;
 
   // Scratch per thread (queries run concurrently): no heap traffic once grown.
   thread_local std::vector<Contact> found;       // primitive frame
@@ -108,22 +109,17 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   thread_local std::vector<ContactCandidate> cands;
   found.clear(), found_in_a.clear(), cands.clear();
   const bool sphere = prim.type == PrimitiveType::kSphere;
-  uint32_t stack[130];  // depth <= 64
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const uint32_t i = stack[--top];
+  // Node tests at cull distances (sphere, slabs): the query's, or enlarged by a skin.
+  auto node_passes = [&](uint32_t i, double sphere_sep, double slab_sep) {
     const BvhNode& n = a.nodes[i];
     ++out.stats.node_tests;
     const dvec3 d = dvec3(n.center) - center;
-    const double rr = double(n.radius) + radius + sep;
-    if (glm::dot(d, d) > rr * rr) continue;
-    if (o.node_test != NodeTest::kSphere && cull.separates(n, a.node_offsets(i))) continue;
-    if (!n.leaf()) {
-      for (uint32_t c : n.child)
-        if (c != kInvalidNode && top < 130) stack[top++] = c;
-      continue;
-    }
+    const double rr = double(n.radius) + radius + sphere_sep;
+    if (glm::dot(d, d) > rr * rr) return false;
+    return o.node_test == NodeTest::kSphere || !cull.separates(n, a.node_offsets(i), slab_sep);
+  };
+  // A leaf's triangles; true when a boolean query may stop.
+  auto leaf = [&](const BvhNode& n) {
     for (uint32_t j = n.first; j < n.first + n.count; ++j) {
       const uint32_t tid = a.leaf_triangles[j];
       const dvec3 nt_a = a.triangle_normals[tid];
@@ -141,7 +137,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
         if (dist <= 0) {
           out.intersect = true;
           if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
-          if (o.boolean_only) return 0;
+          if (o.boolean_only) return true;
         }
         Contact ct;
         ct.normal = len > 0 ? v / len : nt_a;  // centre on the triangle: out of A's face; len > 0 guards
@@ -155,7 +151,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       Tri tp;
       for (int v = 0; v < 3; ++v) tp.v[v] = f.apply_inverse(ta.v[v]);
       const dvec3 nt = cull.rt * nt_a;
-      if (cull.separates(tp, nt)) continue;
+      if (cull.separates(tp, nt, cull_sep)) continue;
       const dvec3 c = closest_on_triangle(center, ta);
       if (glm::length(c - center) > radius + o.margin) continue;
       dvec3 x;
@@ -164,7 +160,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       if (dist <= 0) {
         out.intersect = true;
         if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
-        if (o.boolean_only) return 0;
+        if (o.boolean_only) return true;
       }
       dvec3 g;
       primitive_sdf(prim, x, &g);
@@ -200,6 +196,50 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
         default: break;
       }
     }
+    return false;
+  };
+  // Returns true when a boolean query may stop.
+  auto traverse = [&](double skin, std::vector<std::pair<uint32_t, uint32_t>>* record) {
+    uint32_t stack[130];  // depth <= 64
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const uint32_t i = stack[--top];
+      if (!node_passes(i, sep + skin, cull_sep + skin)) continue;
+      const BvhNode& n = a.nodes[i];
+      if (!n.leaf()) {
+        for (uint32_t c : n.child)
+          if (c != kInvalidNode && top < 130) stack[top++] = c;
+        continue;
+      }
+      if (record) record->push_back({i, 0});
+      if (leaf(n)) return true;
+    }
+    return false;
+  };
+  if (cache && !o.boolean_only) {
+    const bool same = cache->valid && cache->a == &a && cache->b == nullptr && cache->margin == o.margin &&
+                      cache->primitive.type == prim.type && cache->primitive.size == prim.size;
+    const double reach = radius;
+    const double motion = same ? detail::motion_bound(reach, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
+    const double step = same ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
+    const double skin = detail::skin_for(std::min(a.length_scale, 2 * radius), step);
+    cache->last_rotation = f.rotation, cache->last_translation = f.translation;
+    if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
+      out.stats.from_leaf_cache = true;
+      for (const auto& entry : cache->leaf_pairs)
+        if (node_passes(entry.first, sep, cull_sep)) leaf(a.nodes[entry.first]);
+    } else {
+      cache->clear();
+      cache->a = &a, cache->b = nullptr, cache->margin = o.margin, cache->primitive = prim;
+      cache->rotation = f.rotation, cache->translation = f.translation;
+      cache->skin = skin;
+      traverse(skin, &cache->leaf_pairs);
+      cache->valid = cache->leaf_pairs.size() <= detail::kMaxCachedLeafPairs;
+      if (!cache->valid) cache->leaf_pairs.clear();
+    }
+  } else if (traverse(0.0, nullptr)) {
+    return 0;
   }
   if (o.boolean_only) return 0;
   for (const Contact& c : found) {

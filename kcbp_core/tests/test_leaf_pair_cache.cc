@@ -1,6 +1,7 @@
 // A query that runs a LeafPairCache's leaf pairs gives what the plain query gives, bit for bit,
 // along trajectories of concave pairs in contact: resting (the list kept for good), drifting
-// slowly (kept for a while) and jumping (remade every query), with and without a margin.
+// slowly (kept for a while) and jumping (remade every query), with and without a margin; and
+// the same for every primitive against a mesh.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -114,6 +115,62 @@ TEST(LeafPairCache, AnotherPairOrMarginRemakesTheList) {
   CollideResult plain;
   collide(*torus, Pose{}, *ball2, pb, o, plain);
   expect_same(plain, r, 0);
+}
+
+// Every primitive resting in a bowl and drifting: the mesh's leaves kept the same way.
+TEST(LeafPairCache, PrimitivesMatchThePlainQuery) {
+  const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.9, 24, 48), {});
+  const Primitive prims[] = {{PrimitiveType::kSphere, {0.3, 0, 0}},
+                             {PrimitiveType::kCapsule, {0.2, 0.2, 0}},
+                             {PrimitiveType::kEllipsoid, {0.3, 0.2, 0.25}},
+                             {PrimitiveType::kCylinder, {0.25, 0.15, 0}},
+                             {PrimitiveType::kBox, {0.2, 0.25, 0.15}}};
+  for (const Primitive& prim : prims) {
+    for (double step : {0.0, 3e-4, 0.02}) {
+      for (double margin : {0.0, 0.01}) {
+        SCOPED_TRACE("primitive " + std::to_string(int(prim.type)) + " step " + std::to_string(step) + " margin " + std::to_string(margin));
+        LeafPairCache cache;
+        CollideOptions o;
+        o.margin = margin, o.max_contacts = 8, o.want_pairs = true;
+        std::mt19937 rng(5);
+        std::normal_distribution<double> g;
+        glm::dvec3 t(0, 0, -0.3);  // lowered until it sinks a little into the bowl's inner bottom
+        for (CollideResult r; t.z > -1.0; t.z -= 0.002) {
+          collide(*bowl, Pose{}, prim, rotated(0.3, {1, 2, 3}, t), CollideOptions{}, r);
+          if (!r.contacts.empty() && r.contacts[0].dist < -0.005) break;
+        }
+        int hits = 0, with_contacts = 0;
+        for (int i = 0; i < 120; ++i) {
+          t += step * glm::dvec3(g(rng), g(rng), 0.3 * g(rng));
+          const Pose pb = rotated(0.3 + 0.01 * std::sin(0.07 * i), {1, 2, 3}, t);
+          CollideResult plain, cached;
+          collide(*bowl, Pose{}, prim, pb, o, plain);
+          collide(*bowl, Pose{}, prim, pb, o, cached, &cache);
+          expect_same(plain, cached, i);
+          hits += cached.stats.from_leaf_cache;
+          with_contacts += !plain.contacts.empty();
+        }
+        EXPECT_GT(with_contacts, 10);
+        if (step == 0.0) {
+          EXPECT_GT(hits, 60);
+        }
+        if (step == 0.02) {
+          EXPECT_LT(hits, 110);
+        }
+      }
+    }
+  }
+  // Another size of the same primitive type remakes the list.
+  LeafPairCache cache;
+  CollideResult r;
+  const Pose pb = rotated(0.0, {0, 0, 1}, {0, 0, -0.62});
+  collide(*bowl, Pose{}, prims[0], pb, CollideOptions{}, r, &cache);
+  collide(*bowl, Pose{}, prims[0], pb, CollideOptions{}, r, &cache);
+  EXPECT_TRUE(r.stats.from_leaf_cache);
+  Primitive bigger = prims[0];
+  bigger.size.x = 0.35;
+  collide(*bowl, Pose{}, bigger, pb, CollideOptions{}, r, &cache);
+  EXPECT_FALSE(r.stats.from_leaf_cache);
 }
 
 }  // namespace

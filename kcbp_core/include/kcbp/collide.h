@@ -120,9 +120,12 @@ struct CollideResult {
 // such a query leaves at 0, differ). One cache per ordered pair of BVHs; the caller keeps it
 // with the pair and must not hand it another pair's BVHs (it checks their addresses, which a
 // new BVH may reuse once the old one is freed).
+// A mesh-primitive query keeps the mesh's leaves the same way (b null, each entry (leaf, 0)),
+// and the primitive, whose size a list is only valid for.
 struct LeafPairCache {
   const MeshBvh* a = nullptr;
   const MeshBvh* b = nullptr;
+  Primitive primitive;
   glm::dmat3 rotation{1.0};       // B in A's frame when the list was made
   glm::dvec3 translation{0.0};
   glm::dmat3 last_rotation{1.0};  // ... and at the last query (its motion per query sizes the skin)
@@ -138,6 +141,6 @@ struct LeafPairCache {
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b,
             const CollideOptions& options, CollideResult& out_result, LeafPairCache* cache = nullptr);
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& b, const Pose& pose_b,
-            const CollideOptions& options, CollideResult& out_result);
+            const CollideOptions& options, CollideResult& out_result, LeafPairCache* cache = nullptr);
 
 }  // namespace kcbp

@@ -1,0 +1,41 @@
+// Shared by the mesh-mesh and mesh-primitive queries: the motion bound and skin policy of a
+// LeafPairCache (kcbp/collide.h). Not installed.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+namespace kcbp::detail {
+
+// How far B's points have moved relative to A from one relative pose to another: for every x
+// of B with |x| <= reach, |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F reach + |t1 - t0|. NaN for a
+// NaN pose (then no comparison holds).
+inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3& t0, const glm::dmat3& r1, const glm::dvec3& t1) {
+  double r2 = 0;
+  for (int c = 0; c < 3; ++c) {
+    const glm::dvec3 dc = r1[c] - r0[c];
+    r2 += glm::dot(dc, dc);
+  }
+  return std::sqrt(r2) * reach + glm::length(t1 - t0);
+}
+
+// The skin of a new list from the motion per query and the size of the smaller shape: a
+// thousandth of that size (a resting pair keeps its list for good), or three times the motion
+// per query (a moving pair makes a new list every few queries instead of every query), at most a
+// twentieth of the size (a larger skin reaches too many leaf pairs to pay).
+inline double skin_for(double size, double motion_per_query) {
+  const double s = std::max(1e-3 * size, 3 * motion_per_query);
+  return std::isfinite(s) ? std::min(s, 0.05 * size) : 1e-3 * size;
+}
+
+// A list made with a skin this many times what the pair's motion now asks for is remade: it
+// holds many more leaf pairs than a new traversal reaches (a pair that slowed down or came to rest).
+constexpr double kOversizedSkin = 4.0;
+
+constexpr size_t kMaxCachedLeafPairs = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
+
+}  // namespace kcbp::detail
