@@ -5,9 +5,10 @@
 // distance (CollideResult::separation). While B's points have since moved less than
 // separation - margin relative to A, the same query would find no contact again, so the pair is
 // answered without it.
-// Near or in contact: the core's LeafPairCache (kcbp/collide.h), the leaf pairs a traversal
-// reached with an enlarged cull distance; while the motion stays within that skin the query runs
-// those leaf pairs alone and returns what the full query would, bit for bit.
+// Near or in contact: the core's CandidateCache (kcbp/collide.h), the triangle pairs (or, against
+// a primitive, the leaves) a query reached with enlarged cull distances; while the motion stays
+// within that skin the query runs those candidates alone and returns what the full query would,
+// bit for bit.
 //
 // Either way a cached answer is exactly the query's, whatever the cache holds: results stay
 // bit-identical with the thread pool on or off and through mj_copyData and mj_resetData, and the
@@ -19,7 +20,9 @@
 // new model whose BVH reuses a freed one's address can never match a stale entry.
 #pragma once
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <memory>
 #include <unordered_map>
 
@@ -62,9 +65,9 @@ class CoherenceCache {
     return e.separation - motion > margin * (1 + 1e-12) + 1e-12 * e.separation;  // NaN poses: false
   }
 
-  // The pair's leaf-pair list for the query to use and update; emptied when the entry held
-  // other meshes.
-  LeafPairCache* LeafPairs(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
+  // The pair's candidate list for the query to use and update (b null for a primitive);
+  // emptied when the entry held other meshes.
+  CandidateCache* Candidates(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
     return &EntryFor(key, a, b).leaves;
   }
 
@@ -84,22 +87,36 @@ class CoherenceCache {
 
  private:
   static constexpr size_t kMaxEntries = 1 << 14;
+  static constexpr size_t kFirstSweep = 64;
+  size_t sweep_at_ = kFirstSweep;
   struct Entry {
     std::weak_ptr<const MeshBvh> a, b;
+    bool has_b = false;  // b is a mesh (not a primitive, whose b stays empty)
     bool apart = false;  // the separation certificate below holds
     Relative pose;
     double separation = 0;
     double reach_b = 0;  // bounds |x| over B's points (its root sphere about B's origin)
-    LeafPairCache leaves;
+    CandidateCache leaves;
   };
   Entry& EntryFor(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
     auto it = entries_.find(key);
     if (it != entries_.end() && Same(it->second.a, a) && Same(it->second.b, b)) return it->second;
-    if (it == entries_.end() && entries_.size() >= kMaxEntries) entries_.clear();  // many models over a thread's life: start over
+    if (it == entries_.end()) {
+      if (entries_.size() >= sweep_at_) Sweep();
+      if (entries_.size() >= kMaxEntries) entries_.clear();  // that many live pairs on one thread: start over
+    }
     Entry& e = entries_[key];
     e = Entry{};
-    e.a = a, e.b = b;
+    e.a = a, e.b = b, e.has_b = b != nullptr;
     return e;
+  }
+  // Drops the entries of freed models (their BVHs expired), whose candidate lists would
+  // otherwise stay allocated; amortised O(1) per new entry (the next sweep waits for twice as
+  // many entries as the live ones).
+  void Sweep() {
+    for (auto it = entries_.begin(); it != entries_.end();)
+      it = it->second.a.expired() || (it->second.has_b && it->second.b.expired()) ? entries_.erase(it) : std::next(it);
+    sweep_at_ = std::max<size_t>(kFirstSweep, 2 * entries_.size());
   }
   static bool Same(const std::weak_ptr<const MeshBvh>& w, const std::shared_ptr<const MeshBvh>& s) {
     return !w.owner_before(s) && !s.owner_before(w);

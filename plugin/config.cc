@@ -104,6 +104,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
     return false;
   if (!f.Bool("verbose", &config->verbose)) return false;
   if (!f.Choice("convex", {"mujoco", "kcbp"}, &config->convex)) return false;
+  if (!f.Bool("coherence", &config->coherence)) return false;
   return true;
 }
 

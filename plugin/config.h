@@ -9,9 +9,9 @@
 namespace kcbp::plugin {
 
 // Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
-inline constexpr int kNumConfigKeys = 11;
+inline constexpr int kNumConfigKeys = 12;
 inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
-    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex"};
+    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex", "coherence"};
 
 struct InstanceConfig {
   std::string name;         // instance name from MJCF, used in every message
@@ -31,6 +31,9 @@ struct InstanceConfig {
   // Pairs whose meshes are all convex: "mujoco" hands them to MuJoCo's own convex collision
   // (exact for convex shapes, and faster); "kcbp" answers them with the BVH like any other.
   std::string convex = "mujoco";
+  // Temporal coherence (coherence_cache.h): true skips work that provably finds nothing, with
+  // results bit-identical to false, which runs every query in full (for checking and timing).
+  bool coherence = true;
 
   // The build settings only: two geoms whose build keys are equal share one BVH per mesh.
   std::string BuildKey() const;

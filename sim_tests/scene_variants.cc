@@ -1,6 +1,8 @@
 #include "scene_variants.h"
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -82,6 +84,25 @@ ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error,
   }
   if (variant != Variant::kKcbp) StripKcbp(spec.get(), variant == Variant::kSdf);
   return Compile(spec.get(), error, compile_seconds);
+}
+
+ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, const std::string& value, std::string* error) {
+  std::ifstream in(ScenePath(file));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const size_t at = xml.find(from);
+    if (at == std::string::npos) return false;
+    xml.replace(at, from.size(), to);
+    return true;
+  };
+  if (!replace("<instance name=\"kcbp\"/>", "<instance name=\"kcbp\"><config key=\"" + key + "\" value=\"" + value + "\"/></instance>")) {
+    if (error) *error = file + ": no <instance name=\"kcbp\"/> to configure";
+    return nullptr;
+  }
+  replace("meshdir=\"../", "meshdir=\"" + ModelsDir() + "/");  // parsed from a string: no file to be relative to
+  return LoadXmlString(xml, error);
 }
 
 ModelPtr LoadXmlString(const std::string& xml, std::string* error) {

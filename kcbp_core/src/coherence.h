@@ -1,5 +1,5 @@
 // Shared by the mesh-mesh and mesh-primitive queries: the motion bound and skin policy of a
-// LeafPairCache (kcbp/collide.h). Not installed.
+// CandidateCache (kcbp/collide.h). Not installed.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -27,15 +27,18 @@ inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3&
 // thousandth of that size (a resting pair keeps its list for good), or three times the motion
 // per query (a moving pair makes a new list every few queries instead of every query), at most a
 // twentieth of the size (a larger skin reaches too many leaf pairs to pay).
+// Measured (kcbp_bench_scenes, step kcbp/hull at 1e-3 / 3e-4 / 1e-4): ball_torus 28 / 28 / 31,
+// bowl_stack 16 / 17 / 22, nut_bolt 142 / 133 / 134, peg_in_hole 1.6 / 1.4 / 1.6.
+constexpr double kMinSkin = 1e-3;
 inline double skin_for(double size, double motion_per_query) {
-  const double s = std::max(1e-3 * size, 3 * motion_per_query);
-  return std::isfinite(s) ? std::min(s, 0.05 * size) : 1e-3 * size;
+  const double s = std::max(kMinSkin * size, 3 * motion_per_query);
+  return std::isfinite(s) ? std::min(s, 0.05 * size) : kMinSkin * size;
 }
 
 // A list made with a skin this many times what the pair's motion now asks for is remade: it
 // holds many more leaf pairs than a new traversal reaches (a pair that slowed down or came to rest).
 constexpr double kOversizedSkin = 4.0;
 
-constexpr size_t kMaxCachedLeafPairs = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
+constexpr size_t kMaxCachedCandidates = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
 
 }  // namespace kcbp::detail

@@ -77,8 +77,8 @@ struct Query {
   RelativePose f;
   glm::dmat3 rt;          // f.rotation transposed: A directions into B's frame
   double sep;             // cull a node pair only when provably farther apart than this
-  double node_sep;        // the same for inner node tests: sep, or sep + skin when making a LeafPairCache
-  std::vector<std::pair<uint32_t, uint32_t>>* record = nullptr;  // leaf pairs reached, for a LeafPairCache
+  double node_sep;        // the same for every box and node test: sep, or sep + skin when making a CandidateCache
+  std::vector<std::pair<uint32_t, uint32_t>>* record = nullptr;  // triangle pairs past the box tests, for a CandidateCache
   const CollideOptions& o;
   QueryStats& stats;
   std::vector<IntersectPair>& pairs;
@@ -152,11 +152,12 @@ struct Query {
   // other triangle's box (all within sep): most triangle pairs of two touching leaves are far
   // apart, and these tests cost a few compares where tri_tri_intersect costs two crosses.
   bool leaf_pair(uint32_t ia, uint32_t ib) {
+    const double s = node_sep;  // the box tests' cull distance
     const BvhNode &na = a.nodes[ia], &nb = b.nodes[ib];
     struct Kept { Tri t; glm::dvec3 lo, hi; uint32_t id; };
     Kept kb[kMaxLeaf], ka[kMaxLeaf];
     int nkb = 0, nka = 0;
-    const glm::dvec3 ca(na.center), ea = glm::dvec3(na.half) + sep;
+    const glm::dvec3 ca(na.center), ea = glm::dvec3(na.half) + s;
     for (uint32_t j = 0; j < nb.count; ++j) {
       Kept& k = kb[nkb];
       k.id = b.leaf_triangles[nb.first + j];
@@ -164,11 +165,11 @@ struct Query {
       k.t = {{b_in_a.get(b, f, tv[0]), b_in_a.get(b, f, tv[1]), b_in_a.get(b, f, tv[2])}};
       k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]), k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]);
       if (!box_apart(k.lo, k.hi, ca - ea, ca + ea)) ++nkb;
-      else if (track) bound(box_gap(k.lo, k.hi, ca - ea, ca + ea) + sep);  // ea holds sep
+      else if (track) bound(box_gap(k.lo, k.hi, ca - ea, ca + ea) + s);  // ea holds s
     }
     if (nkb == 0) return false;
     // A's triangles against B's leaf box, along B's axes (the columns of f.rotation).
-    const glm::dvec3 cb = f.apply(glm::dvec3(nb.center)), eb = glm::dvec3(nb.half) + sep;
+    const glm::dvec3 cb = f.apply(glm::dvec3(nb.center)), eb = glm::dvec3(nb.half) + s;
     for (uint32_t i = 0; i < na.count; ++i) {
       Kept& k = ka[nka];
       k.id = a.leaf_triangles[na.first + i];
@@ -179,30 +180,45 @@ struct Query {
         const double p0 = glm::dot(u, k.t.v[0] - cb), p1 = glm::dot(u, k.t.v[1] - cb), p2 = glm::dot(u, k.t.v[2] - cb);
         const double g = std::max(std::min({p0, p1, p2}) - eb[axis], -eb[axis] - std::max({p0, p1, p2}));
         apart = g > 0;
-        if (apart && track) bound(g + sep);  // eb holds sep
+        if (apart && track) bound(g + s);  // eb holds s
       }
       if (apart) continue;
-      k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]) - sep, k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]) + sep;
+      k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]) - s, k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]) + s;
       ++nka;
     }
     for (int i = 0; i < nka; ++i) {
       for (int j = 0; j < nkb; ++j) {
         if (box_apart(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi)) {
-          if (track) bound(box_gap(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi) + sep);  // ka's box holds sep
+          if (track) bound(box_gap(kb[j].lo, kb[j].hi, ka[i].lo, ka[i].hi) + s);  // ka's box holds s
           continue;
         }
-        ++stats.triangle_tests;
-        TriTriOutput seg;
-        if (tri_tri_intersect(ka[i].t, kb[j].t, &seg)) {
-          pairs.push_back({ka[i].id, kb[j].id, seg.p, seg.q});
-          track = false;  // a contact: no separation to prove
-          if (o.boolean_only) return true;
-          continue;
+        if (record) {
+          record->push_back({ka[i].id, kb[j].id});
+          // Exact tests only within the query's own cull distance: the skin's extra pairs are far
+          // apart now, and their triangle_gap bounds cost a closest-point search each.
+          const glm::dvec3 shrink(s - sep), lo = ka[i].lo + shrink, hi = ka[i].hi - shrink;  // A's box with sep
+          if (box_apart(kb[j].lo, kb[j].hi, lo, hi)) {
+            if (track) bound(box_gap(kb[j].lo, kb[j].hi, lo, hi) + sep);
+            continue;
+          }
         }
-        if (o.margin > 0 && pairs.empty()) near_pair(ka[i].id, ka[i].t, kb[j].id, kb[j].t);
-        if (track) bound(triangle_gap(ka[i].id, ka[i].t, kb[j].id, kb[j].t));
+        if (exact_pair(ka[i].id, ka[i].t, kb[j].id, kb[j].t)) return true;
       }
     }
+    return false;
+  }
+
+  // The exact tests of one triangle pair that passed the box tests; true when a boolean query may stop.
+  bool exact_pair(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) {
+    ++stats.triangle_tests;
+    TriTriOutput seg;
+    if (tri_tri_intersect(ta, tb, &seg)) {
+      pairs.push_back({ta_id, tb_id, seg.p, seg.q});
+      track = false;  // a contact: no separation to prove
+      return o.boolean_only;
+    }
+    if (o.margin > 0 && pairs.empty()) near_pair(ta_id, ta, tb_id, tb);
+    if (track) bound(triangle_gap(ta_id, ta, tb_id, tb));
     return false;
   }
 
@@ -212,9 +228,11 @@ struct Query {
     return std::max({g.x, g.y, g.z});
   }
 
-  // A lower bound on the distance between two triangles that do not intersect: the nearest
-  // vertex of one beyond the other's plane, where all three lie beyond it; else the exact
-  // distance. A zero-area triangle never makes a contact, so it bounds nothing.
+  // A lower bound on the distance between two triangles that do not intersect: the larger of
+  // their boxes' gap and the nearest vertex of one beyond the other's plane (where all three lie
+  // beyond it); the exact distance where that could lower the query's bound (measured: the cheap
+  // bounds alone left separations a thousand times below the true gap, so a resting pair's
+  // certificate broke at every step). A zero-area triangle never makes a contact: no bound.
   double triangle_gap(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) const {
     const glm::dvec3 na = a.triangle_normals[ta_id], nb = f.rotation * b.triangle_normals[tb_id];
     if (na == glm::dvec3(0.0) || b.triangle_normals[tb_id] == glm::dvec3(0.0)) return INFINITY;
@@ -224,10 +242,12 @@ struct Query {
       if (s0 < 0 && s1 < 0 && s2 < 0) return std::min({-s0, -s1, -s2});
       return 0.0;
     };
-    const double g = std::max(beyond(na, ta.v[0], tb), beyond(nb, tb.v[0], ta));
-    if (g > 0) return g;
+    const glm::dvec3 lo_a = glm::min(glm::min(ta.v[0], ta.v[1]), ta.v[2]), hi_a = glm::max(glm::max(ta.v[0], ta.v[1]), ta.v[2]);
+    const glm::dvec3 lo_b = glm::min(glm::min(tb.v[0], tb.v[1]), tb.v[2]), hi_b = glm::max(glm::max(tb.v[0], tb.v[1]), tb.v[2]);
+    const double g = std::max({beyond(na, ta.v[0], tb), beyond(nb, tb.v[0], ta), box_gap(lo_a, hi_a, lo_b, hi_b)});
+    if (g >= gap) return g;  // cannot lower the bound
     glm::dvec3 pa, pb;
-    return std::sqrt(closest_tri_tri(ta, tb, pa, pb));
+    return std::max(g, std::sqrt(closest_tri_tri(ta, tb, pa, pb)));
   }
 
   static bool box_apart(const glm::dvec3& lo0, const glm::dvec3& hi0, const glm::dvec3& lo1, const glm::dvec3& hi1) {
@@ -251,11 +271,21 @@ struct Query {
 
   static constexpr uint32_t kMaxLeaf = 32;  // Embree's cap on primitives per leaf
 
-  // The query again on a LeafPairCache's list (node_sep == sep): the same leaf pairs that run()
-  // would reach now, plus some it would cull, in its order.
-  void run_leaf_pairs(const std::vector<std::pair<uint32_t, uint32_t>>& list) {
-    for (const auto& [ia, ib] : list)
-      if (overlap(ia, ib) && leaf_pair(ia, ib)) return;
+  // The query again on a CandidateCache's triangle pairs (node_sep == sep): the same pairs that
+  // run() would test exactly now, plus some it would cull, in its order. Each pair's boxes first.
+  void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list) {
+    for (const auto& [ta_id, tb_id] : list) {
+      const Tri ta = detail::triangle(a, ta_id);
+      const auto& iv = b.triangles[tb_id];
+      const Tri tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+      const glm::dvec3 lo_a = glm::min(glm::min(ta.v[0], ta.v[1]), ta.v[2]) - sep, hi_a = glm::max(glm::max(ta.v[0], ta.v[1]), ta.v[2]) + sep;
+      const glm::dvec3 lo_b = glm::min(glm::min(tb.v[0], tb.v[1]), tb.v[2]), hi_b = glm::max(glm::max(tb.v[0], tb.v[1]), tb.v[2]);
+      if (box_apart(lo_b, hi_b, lo_a, hi_a)) {
+        if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + sep);  // A's box holds sep
+        continue;
+      }
+      exact_pair(ta_id, ta, tb_id, tb);
+    }
   }
 
   void run() {
@@ -269,7 +299,6 @@ struct Query {
       if (!overlap(ia, ib)) continue;
       const BvhNode &na = a.nodes[ia], &nb = b.nodes[ib];
       if (na.leaf() && nb.leaf()) {
-        if (record) record->push_back({ia, ib});
         if (leaf_pair(ia, ib)) return;
         continue;
       }
@@ -304,7 +333,7 @@ void check_options(const CollideOptions& o) {
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b, const CollideOptions& o,
-            CollideResult& out, LeafPairCache* cache) {
+            CollideResult& out, CandidateCache* cache) {
   out.intersect = false;
   out.contacts.clear();
   out.pairs.clear();
@@ -339,19 +368,22 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     const double skin = detail::skin_for(std::min(a.length_scale, b.length_scale), step);
     cache->last_rotation = f.rotation, cache->last_translation = f.translation;
     if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
-      q.track = false;  // culled pairs are not visited: no separation bound
-      out.stats.from_leaf_cache = true;
-      q.run_leaf_pairs(cache->leaf_pairs);
+      // Separation: pairs outside the list were farther than margin + skin when it was made
+      // (the float slop is inside sep), so now farther than margin + skin - motion; the
+      // candidates bound themselves. A separated pair near contact so keeps its certificate.
+      q.bound(o.margin + cache->skin - motion + 0.05);
+      out.stats.from_candidate_cache = true;
+      q.run_candidates(cache->candidates);
     } else {
       cache->clear();
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
       cache->rotation = f.rotation, cache->translation = f.translation;
       cache->skin = skin;
       q.node_sep = sep + cache->skin;
-      q.record = &cache->leaf_pairs;
+      q.record = &cache->candidates;
       q.run();
-      cache->valid = cache->leaf_pairs.size() <= detail::kMaxCachedLeafPairs;
-      if (!cache->valid) cache->leaf_pairs.clear();
+      cache->valid = cache->candidates.size() <= detail::kMaxCachedCandidates;
+      if (!cache->valid) cache->candidates.clear();
     }
   } else {
     q.run();
@@ -376,7 +408,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   }
   detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out);
   // Less the double rounding of the triangle-level bounds.
-  if (out.contacts.empty() && pairs.empty() && !out.stats.from_leaf_cache) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
+  if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
   return static_cast<int>(out.contacts.size());
 }
 

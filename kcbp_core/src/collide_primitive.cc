@@ -43,7 +43,7 @@ void feature_candidate(const dvec3& f, double r, const Tri& t, const dvec3& n, d
 // Separating-axis culls of the primitive's exact support (support_extent) against a node's
 // box and k slabs, and against one triangle; everything the query needs per axis is computed
 // once per query. Culls only what is farther apart than `sep` (the margin, scaled for the
-// ellipsoid's estimate, plus the float slop; plus the skin when making a LeafPairCache), so the
+// ellipsoid's estimate, plus the float slop; plus the skin when making a CandidateCache), so the
 // triangles that reach the exact work are the same as without them.
 struct PrimitiveCull {
   const Primitive& prim;
@@ -89,7 +89,7 @@ struct PrimitiveCull {
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
-            const CollideOptions& o, CollideResult& out, LeafPairCache* cache) {
+            const CollideOptions& o, CollideResult& out, CandidateCache* cache) {
   out.intersect = false;
   out.contacts.clear();
   out.pairs.clear();
@@ -226,17 +226,17 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     const double skin = detail::skin_for(std::min(a.length_scale, 2 * radius), step);
     cache->last_rotation = f.rotation, cache->last_translation = f.translation;
     if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
-      out.stats.from_leaf_cache = true;
-      for (const auto& entry : cache->leaf_pairs)
+      out.stats.from_candidate_cache = true;
+      for (const auto& entry : cache->candidates)
         if (node_passes(entry.first, sep, cull_sep)) leaf(a.nodes[entry.first]);
     } else {
       cache->clear();
       cache->a = &a, cache->b = nullptr, cache->margin = o.margin, cache->primitive = prim;
       cache->rotation = f.rotation, cache->translation = f.translation;
       cache->skin = skin;
-      traverse(skin, &cache->leaf_pairs);
-      cache->valid = cache->leaf_pairs.size() <= detail::kMaxCachedLeafPairs;
-      if (!cache->valid) cache->leaf_pairs.clear();
+      traverse(skin, &cache->candidates);
+      cache->valid = cache->candidates.size() <= detail::kMaxCachedCandidates;
+      if (!cache->valid) cache->candidates.clear();
     }
   } else if (traverse(0.0, nullptr)) {
     return 0;

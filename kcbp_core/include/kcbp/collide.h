@@ -96,7 +96,7 @@ struct CollideOptions {
 struct QueryStats {
   int node_tests = 0, triangle_tests = 0;
   int gjk_calls = 0;  // node tests that reached GJK
-  bool from_leaf_cache = false;  // the query ran the leaf pairs of a LeafPairCache, no traversal
+  bool from_candidate_cache = false;  // the query ran the candidates of a CandidateCache, no traversal
 };
 
 struct CollideResult {
@@ -111,18 +111,19 @@ struct CollideResult {
   double separation = 0.0;
 };
 
-// Temporal coherence for two meshes near or in contact (a Verlet list): the leaf pairs that a
-// traversal reached with its cull distance enlarged by `skin`, and the relative pose it ran at.
-// While B's points have moved less than `skin` relative to A since then, every leaf pair that
-// the plain traversal would reach is in the list (a node pair culled at margin + skin cannot
-// come within the margin), so the query runs those leaf pairs alone, in the traversal's order:
-// the result is the one the plain query gives, bit for bit (only `stats` and `separation`, which
-// such a query leaves at 0, differ). One cache per ordered pair of BVHs; the caller keeps it
-// with the pair and must not hand it another pair's BVHs (it checks their addresses, which a
-// new BVH may reuse once the old one is freed).
-// A mesh-primitive query keeps the mesh's leaves the same way (b null, each entry (leaf, 0)),
-// and the primitive, whose size a list is only valid for.
-struct LeafPairCache {
+// Temporal coherence for two shapes near or in contact (a Verlet list): the candidates that a
+// query reached with its cull distances enlarged by `skin`, and the relative pose it ran at.
+// Mesh-mesh: the triangle pairs that passed every box test, in the traversal's order. Mesh-
+// primitive: the mesh's leaves the traversal reached, as (leaf, 0), and the primitive, whose
+// size a list is only valid for.
+// While B's points have moved less than `skin` relative to A since then, everything the plain
+// query would test exactly is in the list (a pair culled at margin + skin cannot come within the
+// margin), so the query runs those candidates alone, in the same order: the result is the plain
+// query's, bit for bit (only `stats` and the `separation` bound, valid either way, differ).
+// One cache per ordered pair of shapes; the caller keeps it with the pair and must not hand it
+// another pair's BVHs (it checks their addresses, which a new BVH may reuse once the old one is
+// freed).
+struct CandidateCache {
   const MeshBvh* a = nullptr;
   const MeshBvh* b = nullptr;
   Primitive primitive;
@@ -131,16 +132,16 @@ struct LeafPairCache {
   glm::dmat3 last_rotation{1.0};  // ... and at the last query (its motion per query sizes the skin)
   glm::dvec3 last_translation{0.0};
   double margin = -1, skin = 0;
-  std::vector<std::pair<uint32_t, uint32_t>> leaf_pairs;  // (leaf of A, leaf of B), traversal order
+  std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
   bool valid = false;
-  void clear() { valid = false, leaf_pairs.clear(); }
+  void clear() { valid = false, candidates.clear(); }
 };
 
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
-// With `cache` (not for boolean_only queries), see LeafPairCache.
+// With `cache` (ignored by boolean_only queries), see CandidateCache.
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b,
-            const CollideOptions& options, CollideResult& out_result, LeafPairCache* cache = nullptr);
+            const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr);
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& b, const Pose& pose_b,
-            const CollideOptions& options, CollideResult& out_result, LeafPairCache* cache = nullptr);
+            const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr);
 
 }  // namespace kcbp

@@ -1,4 +1,4 @@
-// A query that runs a LeafPairCache's leaf pairs gives what the plain query gives, bit for bit,
+// A query that runs a CandidateCache's leaf pairs gives what the plain query gives, bit for bit,
 // along trajectories of concave pairs in contact: resting (the list kept for good), drifting
 // slowly (kept for a while) and jumping (remade every query), with and without a margin; and
 // the same for every primitive against a mesh.
@@ -47,7 +47,7 @@ void run(const Trajectory& tr, double margin, int* from_cache) {
   const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
   const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
   const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) - 0.01;  // slightly sunk into the ring
-  LeafPairCache cache;
+  CandidateCache cache;
   CollideOptions o;
   o.margin = margin, o.max_contacts = 8, o.want_pairs = true;
   std::mt19937 rng(3);
@@ -60,54 +60,110 @@ void run(const Trajectory& tr, double margin, int* from_cache) {
     collide(*torus, Pose{}, *ball, pb, o, plain);
     collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
     expect_same(plain, cached, i);
-    *from_cache += cached.stats.from_leaf_cache;
-    if (cached.stats.from_leaf_cache) EXPECT_EQ(cached.separation, 0.0);
-    else EXPECT_EQ(cached.separation, plain.separation);
+    *from_cache += cached.stats.from_candidate_cache;
+    if (!cached.stats.from_candidate_cache) {
+      EXPECT_EQ(cached.separation, plain.separation);
+    }
   }
 }
 
-TEST(LeafPairCache, RestingPairRunsFromTheListAndMatchesThePlainQuery) {
+TEST(CandidateCache, RestingPairRunsFromTheListAndMatchesThePlainQuery) {
   int hits = 0;
   run({"resting", 0.0}, 0.0, &hits);
   EXPECT_GT(hits, 100);  // the wobble alone may outrun the skin now and then
 }
 
-TEST(LeafPairCache, DriftingPairMatchesThePlainQuery) {
+TEST(CandidateCache, DriftingPairMatchesThePlainQuery) {
   int hits = 0;
   run({"drifting", 2e-4}, 0.0, &hits);
   EXPECT_GT(hits, 0);
   EXPECT_LT(hits, 200);
 }
 
-TEST(LeafPairCache, JumpingPairMatchesThePlainQuery) {
+TEST(CandidateCache, JumpingPairMatchesThePlainQuery) {
   int hits = 0;
   run({"jumping", 0.02}, 0.0, &hits);
   EXPECT_GT(200 - hits, 5);  // the skin grows with the motion, yet a random walk outruns it
 }
 
-TEST(LeafPairCache, MarginQueriesMatchThePlainQuery) {
+TEST(CandidateCache, MarginQueriesMatchThePlainQuery) {
   int hits = 0;
   run({"drifting with margin", 2e-4}, 0.02, &hits);
   EXPECT_GT(hits, 0);
 }
 
-TEST(LeafPairCache, AnotherPairOrMarginRemakesTheList) {
+// A ball hovering just above the ring: queries from the list still prove a separation, and it
+// never exceeds the true distance (the deepest contact of a query with a large margin).
+// A ball hovering above the ring, farther than the skin and within it: every separation (from
+// the list or from a traversal that makes one) is at most the true distance (the deepest contact
+// of a query with a large margin), and queries from the list still prove one.
+TEST(CandidateCache, SeparationFromTheListIsALowerBound) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  for (double lift : {0.02, 0.002}) {
+    SCOPED_TRACE("lift " + std::to_string(lift));
+    const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) + lift;  // gaps about 8 mm and 0.8 mm
+    CandidateCache cache;
+    CollideOptions o, wide;
+    wide.margin = 0.05;  // beyond the gap: the deepest of these contacts is the true distance
+    std::mt19937 rng(9);
+    std::normal_distribution<double> g;
+    glm::dvec3 t(0, 0, seat);
+    int proven_from_list = 0;
+    for (int i = 0; i < 150; ++i) {
+      t += 2e-5 * glm::dvec3(g(rng), g(rng), g(rng));
+      const Pose pb = rotated(0.0005 * i, {1, 2, 3}, t);
+      CollideResult plain, cached, truth;
+      collide(*torus, Pose{}, *ball, pb, o, plain);
+      collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
+      collide(*torus, Pose{}, *ball, pb, wide, truth);
+      expect_same(plain, cached, i);
+      ASSERT_TRUE(cached.contacts.empty());
+      ASSERT_FALSE(truth.contacts.empty());
+      EXPECT_LE(cached.separation, truth.contacts[0].dist) << "step " << i;
+      EXPECT_LE(plain.separation, truth.contacts[0].dist) << "step " << i;
+      proven_from_list += cached.stats.from_candidate_cache && cached.separation > 0;
+    }
+    EXPECT_GT(proven_from_list, 100);
+  }
+}
+
+// Two boxes face to face, closer than the skin: box gaps are exact along the faces' axis, so a
+// separation above the true gap would show at once.
+TEST(CandidateCache, SeparationOfFacesWithinTheSkin) {
+  const auto a = build_mesh_bvh(test::box({0.5, 0.5, 0.5}, 4), {});
+  const auto b = build_mesh_bvh(test::box({0.5, 0.5, 0.5}, 4), {});
+  for (double gap : {5e-4, 5e-5}) {
+    CandidateCache cache;
+    for (int i = 0; i < 5; ++i) {
+      Pose pb;
+      pb.translation = {0.001 * i, 0, 1.0 + gap};
+      CollideResult r;
+      collide(*a, Pose{}, *b, pb, CollideOptions{}, r, &cache);
+      ASSERT_TRUE(r.contacts.empty());
+      EXPECT_LE(r.separation, gap * (1 + 1e-9)) << "gap " << gap << " step " << i;
+      EXPECT_GT(r.separation, 0.0) << "gap " << gap << " step " << i;
+    }
+  }
+}
+
+TEST(CandidateCache, AnotherPairOrMarginRemakesTheList) {
   const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
   const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
   const auto ball2 = build_mesh_bvh(test::icosphere(2, 0.8), {});
   const Pose pb = rotated(0.0, {0, 0, 1}, {0, 0, 0.7});
-  LeafPairCache cache;
+  CandidateCache cache;
   CollideOptions o;
   CollideResult r;
   collide(*torus, Pose{}, *ball, pb, o, r, &cache);
-  EXPECT_FALSE(r.stats.from_leaf_cache);
+  EXPECT_FALSE(r.stats.from_candidate_cache);
   collide(*torus, Pose{}, *ball, pb, o, r, &cache);
-  EXPECT_TRUE(r.stats.from_leaf_cache);
+  EXPECT_TRUE(r.stats.from_candidate_cache);
   collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // another B
-  EXPECT_FALSE(r.stats.from_leaf_cache);
+  EXPECT_FALSE(r.stats.from_candidate_cache);
   o.margin = 0.01;
   collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // another margin
-  EXPECT_FALSE(r.stats.from_leaf_cache);
+  EXPECT_FALSE(r.stats.from_candidate_cache);
   Pose nan_pose = pb;
   nan_pose.translation.x = NAN;
   EXPECT_ANY_THROW(collide(*torus, Pose{}, *ball2, nan_pose, o, r, &cache));
@@ -118,7 +174,7 @@ TEST(LeafPairCache, AnotherPairOrMarginRemakesTheList) {
 }
 
 // Every primitive resting in a bowl and drifting: the mesh's leaves kept the same way.
-TEST(LeafPairCache, PrimitivesMatchThePlainQuery) {
+TEST(CandidateCache, PrimitivesMatchThePlainQuery) {
   const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.9, 24, 48), {});
   const Primitive prims[] = {{PrimitiveType::kSphere, {0.3, 0, 0}},
                              {PrimitiveType::kCapsule, {0.2, 0.2, 0}},
@@ -129,7 +185,7 @@ TEST(LeafPairCache, PrimitivesMatchThePlainQuery) {
     for (double step : {0.0, 3e-4, 0.02}) {
       for (double margin : {0.0, 0.01}) {
         SCOPED_TRACE("primitive " + std::to_string(int(prim.type)) + " step " + std::to_string(step) + " margin " + std::to_string(margin));
-        LeafPairCache cache;
+        CandidateCache cache;
         CollideOptions o;
         o.margin = margin, o.max_contacts = 8, o.want_pairs = true;
         std::mt19937 rng(5);
@@ -147,7 +203,7 @@ TEST(LeafPairCache, PrimitivesMatchThePlainQuery) {
           collide(*bowl, Pose{}, prim, pb, o, plain);
           collide(*bowl, Pose{}, prim, pb, o, cached, &cache);
           expect_same(plain, cached, i);
-          hits += cached.stats.from_leaf_cache;
+          hits += cached.stats.from_candidate_cache;
           with_contacts += !plain.contacts.empty();
         }
         EXPECT_GT(with_contacts, 10);
@@ -161,16 +217,16 @@ TEST(LeafPairCache, PrimitivesMatchThePlainQuery) {
     }
   }
   // Another size of the same primitive type remakes the list.
-  LeafPairCache cache;
+  CandidateCache cache;
   CollideResult r;
   const Pose pb = rotated(0.0, {0, 0, 1}, {0, 0, -0.62});
   collide(*bowl, Pose{}, prims[0], pb, CollideOptions{}, r, &cache);
   collide(*bowl, Pose{}, prims[0], pb, CollideOptions{}, r, &cache);
-  EXPECT_TRUE(r.stats.from_leaf_cache);
+  EXPECT_TRUE(r.stats.from_candidate_cache);
   Primitive bigger = prims[0];
   bigger.size.x = 0.35;
   collide(*bowl, Pose{}, bigger, pb, CollideOptions{}, r, &cache);
-  EXPECT_FALSE(r.stats.from_leaf_cache);
+  EXPECT_FALSE(r.stats.from_candidate_cache);
 }
 
 }  // namespace
