@@ -160,6 +160,31 @@ TriMesh MeshOfGeom(const mjModel* m, int g) {
   return tri;
 }
 
+// Volume of the convex hull MuJoCo's compiler made for the mesh (qhull, in mesh_graph:
+// numvert, numface, vert_edgeadr, vert_globalid, edge_localid, then face_globalid, 3 per face,
+// indices into the mesh's vertices); -1 when it made none. Summed as tetrahedra from a point
+// inside, so the faces' orientation does not matter.
+double MujocoHullVolume(const mjModel* m, int mesh) {
+  const int adr = m->mesh_graphadr[mesh];
+  if (adr < 0) return -1;
+  const int* graph = m->mesh_graph + adr;
+  const int numvert = graph[0], numface = graph[1];
+  if (numvert < 4 || numface < 4) return -1;
+  const float* vert = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+  const int* vert_globalid = graph + 2 + numvert;
+  const int* face = graph + 2 + 3 * numvert + 3 * numface;
+  auto point = [&](int v) { return glm::dvec3(vert[3 * v], vert[3 * v + 1], vert[3 * v + 2]); };
+  glm::dvec3 inside(0.0);
+  for (int i = 0; i < numvert; ++i) inside += point(vert_globalid[i]);
+  inside /= double(numvert);
+  double volume = 0;
+  for (int f = 0; f < numface; ++f) {
+    const glm::dvec3 a = point(face[3 * f]) - inside, b = point(face[3 * f + 1]) - inside, c = point(face[3 * f + 2]) - inside;
+    volume += std::abs(glm::dot(a, glm::cross(b, c))) / 6.0;
+  }
+  return volume;
+}
+
 bool Verbose(const Plan& plan) {
   const char* env = std::getenv("KCBP_VERBOSE");
   if (env && env[0] && std::strcmp(env, "0") != 0) return true;
@@ -197,7 +222,13 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
       TriMesh tri = MeshOfGeom(m, g);
       check_mesh_limits(tri, tri.name);
       auto convex = mesh_convex.find(m->geom_dataid[g]);
-      if (convex == mesh_convex.end()) convex = mesh_convex.emplace(m->geom_dataid[g], is_convex_mesh(tri)).first;
+      if (convex == mesh_convex.end()) {
+        // MuJoCo's own hull where it made one (measured: the exact hull took 13 of a 1,152-
+        // triangle peg's 15 ms of build); the exact one otherwise.
+        const double hull = MujocoHullVolume(m, m->geom_dataid[g]);
+        const bool is_convex = hull > 0 ? is_convex_mesh_with_hull_volume(tri, hull) : is_convex_mesh(tri);
+        convex = mesh_convex.emplace(m->geom_dataid[g], is_convex).first;
+      }
       build->geom_convex[g] = convex->second;
       MeshBvhOptions options;
       options.k = c.k;

@@ -115,20 +115,32 @@ void build_adjacency(MeshBvh& b) {
   b.weld.resize(nv);
   for (size_t i = 0; i < nv; ++i)
     b.weld[order[i]] = i > 0 && b.vertices[order[i]] == b.vertices[order[i - 1]] ? b.weld[order[i - 1]] : order[i];
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  edges.reserve(b.triangles.size() * 6);
+  // CSR by counting (each edge in both directions), then each vertex's short list sorted and
+  // deduplicated: linear where one sort of all 6T directed edges was a fifth of the build.
+  std::vector<uint32_t> count(nv + 1, 0);
   for (const auto& t : b.triangles)
     for (int e = 0; e < 3; ++e) {
       const uint32_t u = b.weld[t[e]], v = b.weld[t[(e + 1) % 3]];
-      if (u != v) edges.push_back({u, v}), edges.push_back({v, u});
+      if (u != v) ++count[u + 1], ++count[v + 1];
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (size_t i = 0; i < nv; ++i) count[i + 1] += count[i];
+  std::vector<uint32_t> slots(count[nv]);
+  std::vector<uint32_t> fill(count.begin(), count.end() - 1);
+  for (const auto& t : b.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t u = b.weld[t[e]], v = b.weld[t[(e + 1) % 3]];
+      if (u != v) slots[fill[u]++] = v, slots[fill[v]++] = u;
+    }
   b.adj_begin.assign(nv + 1, 0);
-  for (const auto& e : edges) ++b.adj_begin[e.first + 1];
-  for (size_t i = 0; i < nv; ++i) b.adj_begin[i + 1] += b.adj_begin[i];
-  b.adj.resize(edges.size());
-  for (size_t i = 0; i < edges.size(); ++i) b.adj[i] = edges[i].second;  // sorted by first: already in CSR order
+  b.adj.clear();
+  b.adj.reserve(slots.size() / 2);
+  for (size_t v = 0; v < nv; ++v) {
+    auto first = slots.begin() + count[v], last = slots.begin() + count[v + 1];
+    std::sort(first, last);
+    last = std::unique(first, last);
+    b.adj.insert(b.adj.end(), first, last);
+    b.adj_begin[v + 1] = static_cast<uint32_t>(b.adj.size());
+  }
 }
 
 }  // namespace

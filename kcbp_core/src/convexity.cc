@@ -29,12 +29,10 @@ std::vector<uint32_t> weld_by_position(const std::vector<glm::dvec3>& v) {
   return rep;
 }
 
-}  // namespace
-
-bool is_convex_mesh(const TriMesh& mesh, double relative_tolerance) {
-  if (mesh.triangles.size() < 4 || !spans_volume(mesh.vertices)) return false;
+// Closed and consistently oriented (after welding by position): every directed edge once, and
+// its reverse once. *out_volume gets the enclosed volume (signed by orientation).
+bool closed_oriented(const TriMesh& mesh, double* out_volume) {
   const std::vector<uint32_t> weld = weld_by_position(mesh.vertices);
-  // Closed and consistently oriented: every directed edge once, and its reverse once.
   std::vector<std::pair<uint32_t, uint32_t>> edges;
   edges.reserve(3 * mesh.triangles.size());
   double volume = 0.0;
@@ -50,8 +48,24 @@ bool is_convex_mesh(const TriMesh& mesh, double relative_tolerance) {
     if (i + 1 < edges.size() && edges[i + 1] == edges[i]) return false;  // a directed edge used twice
     if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(edges[i].second, edges[i].first))) return false;
   }
+  *out_volume = volume;
+  return true;
+}
+
+}  // namespace
+
+bool is_convex_mesh(const TriMesh& mesh, double relative_tolerance) {
+  if (mesh.triangles.size() < 4 || !spans_volume(mesh.vertices)) return false;
+  double volume = 0;
+  if (!closed_oriented(mesh, &volume)) return false;
   const double hull = exact_hull(mesh.vertices, mesh.name.c_str()).volume;  // > 0: spans_volume above
   return std::fabs(std::fabs(volume) - hull) <= relative_tolerance * hull;
+}
+
+bool is_convex_mesh_with_hull_volume(const TriMesh& mesh, double hull_volume, double relative_tolerance) {
+  double volume = 0;
+  if (mesh.triangles.size() < 4 || !(hull_volume > 0) || !closed_oriented(mesh, &volume)) return false;
+  return std::fabs(std::fabs(volume) - hull_volume) <= relative_tolerance * hull_volume;
 }
 
 }  // namespace kcbp

@@ -84,9 +84,10 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
   std::vector<glm::dvec3> candidates = {fallback};
   size_t sorted = 0;
   for (size_t i = 0; i < weighted.size() && candidates.size() < kMaxCandidates; ++i) {
-    if (i == sorted) {  // sort the next window of the order
+    if (i == sorted) {  // the next window of the order: select it (linear), then sort it
       const size_t end = std::min(weighted.size(), sorted + 4 * kMaxCandidates);
-      std::partial_sort(weighted.begin() + sorted, weighted.begin() + end, weighted.end(), longer);
+      if (end < weighted.size()) std::nth_element(weighted.begin() + sorted, weighted.begin() + end, weighted.end(), longer);
+      std::sort(weighted.begin() + sorted, weighted.begin() + end, longer);
       sorted = end;
     }
     const glm::dvec3& n = weighted[i].n;  // a named reference: C++17 lambdas cannot capture bindings
