@@ -57,6 +57,44 @@ std::vector<std::array<double, 7>> overlapping_poses(const MeshBvh& a, const Mes
   return out;
 }
 
+Pose to_pose(const std::array<double, 7>& p);
+
+// Poses of resting contact, what a simulation asks for: a random orientation and direction; B
+// moved out along that direction from where the meshes first intersect, by bisection to where
+// they just touch, then pushed in by `depth`. Kept where the query then finds an intersection.
+std::vector<std::array<double, 7>> shallow_poses(const MeshBvh& a, const MeshBvh& b, int n, double depth, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<std::array<double, 7>> out;
+  CollideOptions o;
+  o.boolean_only = true;
+  CollideResult r;
+  const double far = 2.0 * (glm::length(glm::dvec3(a.nodes[0].center)) + a.nodes[0].radius + glm::length(glm::dvec3(b.nodes[0].center)) +
+                            b.nodes[0].radius);
+  for (int tries = 0; static_cast<int>(out.size()) < n && tries < 50 * n; ++tries) {
+    std::array<double, 7> p{0, 0, 0, g(rng), g(rng), g(rng), g(rng)};
+    const double qn = std::sqrt(p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]);  // > 0 almost surely
+    for (int i = 3; i < 7; ++i) p[i] /= qn;
+    glm::dvec3 u(g(rng), g(rng), g(rng));
+    u = glm::normalize(u);  // non-zero almost surely
+    auto hits = [&](double t) {
+      p[0] = u.x * t, p[1] = u.y * t, p[2] = u.z * t;
+      collide(a, Pose{}, b, to_pose(p), o, r);
+      return r.intersect;
+    };
+    double lo = -1, hi = far;  // lo intersects, hi does not
+    for (int step = 0; step < 64 && lo < 0; ++step)  // the first intersecting offset outward (a ring's hole is empty)
+      if (hits(far * step / 64)) lo = far * step / 64;
+    if (lo < 0) continue;
+    for (int it = 0; it < 50; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (hits(mid) ? lo : hi) = mid;
+    }
+    if (hits(hi - depth)) out.push_back(p);
+  }
+  return out;
+}
+
 Pose to_pose(const std::array<double, 7>& p) {
   Pose pose;
   pose.translation = {p[0], p[1], p[2]};
@@ -157,8 +195,8 @@ int main(int argc, char** argv) {
               "verts/node", "bool_us", "nodes", "gjk", "tris", "full4_us", "nodes", "tris", "gjk_ns", "ovl");
   bool first_json = true;
   for (const Case& c : cases) {
-    std::vector<std::array<double, 7>> raw;
-    std::vector<Pose> poses;
+    std::vector<std::array<double, 7>> raw, shallow_raw;
+    std::vector<Pose> poses, shallow;
     for (int k : {14, 26, 44}) {
       MeshBvhOptions bo;
       bo.k = k;
@@ -182,6 +220,28 @@ int main(int argc, char** argv) {
       // Warm up caches once, then measure.
       run_queries(*a, *b, poses, ob);
       const Run rb = run_queries(*a, *b, poses, ob), rf = run_queries(*a, *b, poses, of);
+      // Resting contact: the same full query on shallow poses, cold and then from a candidate
+      // cache made at the pose a moment before (B moved by a millionth of A's size since).
+      if (shallow_raw.empty()) {
+        shallow_raw = shallow_poses(*a, *b, n_poses / 4, 1e-3 * a->length_scale, 13);
+        for (const auto& p : shallow_raw) shallow.push_back(to_pose(p));
+        std::ofstream pf(out_dir + "/" + c.name + "_shallow_poses.txt");
+        pf.precision(17);
+        for (const auto& p : shallow_raw) pf << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << p[3] << ' ' << p[4] << ' ' << p[5] << ' ' << p[6] << '\n';
+      }
+      const Run rs = run_queries(*a, *b, shallow, of);
+      std::vector<double> cached_us;
+      for (const Pose& p : shallow) {
+        CandidateCache cache;
+        CollideResult res;
+        Pose before = p;
+        before.translation -= glm::dvec3(1e-6 * a->length_scale);
+        collide(*a, Pose{}, *b, before, of, res, &cache);
+        const auto t0 = Clock::now();
+        collide(*a, Pose{}, *b, p, of, res, &cache);
+        cached_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      }
+      const double cached_median = median(cached_us);
       // GJK on inner nodes too: needs the clipped inner-node vertices.
       MeshBvhOptions bi = bo;
       bi.inner_vertices = true;
@@ -199,6 +259,8 @@ int main(int argc, char** argv) {
       std::printf("%-16s %4s %6s %9.2f %6.0f %10.1f | %10.2f %8.1f %7.1f %7.1f | %10.2f %8.1f %8.1f |   (GJK on inner nodes too)\n", "", "", "",
                   inner_build_ms, bvh_stats(*ai).bytes_per_node, bvh_stats(*ai).mean_node_vertices, ib.median_us, ib.node_tests, ib.gjk_calls,
                   ib.tri_tests, iff.median_us, iff.node_tests, iff.tri_tests);
+      std::printf("%-16s %4s %6s %9s %6s %10s | %10s %8s %7s %7s | %10.2f %8.1f %8.1f |   (%zu resting poses, 1e-3 deep; from a candidate cache: %.2f us)\n", "", "", "", "", "", "",
+                  "", "", "", "", rs.median_us, rs.node_tests, rs.tri_tests, shallow.size(), cached_median);
       // Node-test variants at k = 26 (the cascade's levels).
       if (k == 26) {
         for (auto [nt, label] : {std::pair{NodeTest::kSphere, "sphere"}, std::pair{NodeTest::kSlabs, "slabs"}}) {
@@ -215,7 +277,8 @@ int main(int argc, char** argv) {
            << ", \"build_ms\": " << build_ms << ", \"build_a_ms\": " << sa.build_ms << ", \"build_b_ms\": " << sb.build_ms
            << ", \"bool_us\": " << rb.median_us << ", \"full4_us\": " << rf.median_us << ", \"node_tests_bool\": " << rb.node_tests
            << ", \"node_tests_full\": " << rf.node_tests << ", \"gjk_ns\": " << gns << ", \"inner_gjk_build_ms\": " << inner_build_ms << ", \"inner_gjk_bool_us\": " << ib.median_us
-           << ", \"inner_gjk_full4_us\": " << iff.median_us << ", \"bytes_per_node\": " << sa.bytes_per_node << "}";
+           << ", \"inner_gjk_full4_us\": " << iff.median_us << ", \"bytes_per_node\": " << sa.bytes_per_node
+           << ", \"shallow_full4_us\": " << rs.median_us << ", \"shallow_cached_us\": " << cached_median << "}";
       first_json = false;
     }
   }

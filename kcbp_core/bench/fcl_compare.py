@@ -4,7 +4,8 @@ Benchmark-only dependency: .venv/bin/pip install python-fcl
 Usage: .venv/bin/python kcbp_core/bench/fcl_compare.py OUT_DIR
 
 Prints per case: FCL OBBRSS build (both meshes), first-hit boolean query, and the all-contacts
-query (what kcbp's full query must find before reducing), medians over the same poses, and
+query (what kcbp's full query must find before reducing), medians over the same poses (and the
+all-contacts query on the resting-contact poses), and
 kcbp / FCL ratios from OUT_DIR/results.json (below 1: kcbp is faster). Python call overhead is
 included in FCL's times (about 1-2 us a call), which favours kcbp slightly; it is reported.
 """
@@ -91,11 +92,25 @@ def main(out_dir):
             ta_us.append((time.perf_counter() - t0) * 1e6)
             ncont.append(len(res.contacts))
         fb, fa = statistics.median(tb_us), statistics.median(ta_us)
+        # Resting contact (shallow poses, as a simulation asks): all contacts.
+        shallow = [list(map(float, l.split())) for l in open(f"{out_dir}/{case}_shallow_poses.txt") if l.strip()]
+        sa_us = []
+        for p in shallow:
+            ob = fcl.CollisionObject(mb, fcl.Transform(quat_to_rot(*p[3:7]), np.array(p[0:3])))
+            res = fcl.CollisionResult()
+            t0 = time.perf_counter()
+            fcl.collide(oa, ob, reqall, res)
+            sa_us.append((time.perf_counter() - t0) * 1e6)
+        fs = statistics.median(sa_us) if sa_us else float("nan")
         for k, r in sorted(ks.items()):
             print(f"{case:16} {k:3} | {build_ms:12.2f} {r['build_ms']:8.2f} {r['build_ms'] / build_ms:6.2f} |"
                   f" {fb:11.2f} {r['bool_us']:8.2f} {r['bool_us'] / fb:6.2f} |"
                   f" {fa:10.1f} {statistics.median(ncont):8.0f} {r['full4_us']:10.1f} {r['full4_us'] / fa:6.2f}")
         print(f"{'':16}     FCL agrees on intersection for {hits}/{len(objs)} poses (all were chosen intersecting by kcbp)")
+        for k, r in sorted(ks.items()):
+            if "shallow_full4_us" in r and sa_us:
+                print(f"{'':16} {k:3} resting contact ({len(shallow)} poses): FCL all {fs:.1f} us, kcbp full4 {r['shallow_full4_us']:.1f} us"
+                      f" ({r['shallow_full4_us'] / fs:.2f}), from a candidate cache {r['shallow_cached_us']:.1f} us ({r['shallow_cached_us'] / fs:.2f})")
 
 
 if __name__ == "__main__":
