@@ -79,6 +79,7 @@ struct Query {
   double sep;             // cull a node pair only when provably farther apart than this
   double node_sep;        // the same for every box and node test: sep, or sep + skin when making a CandidateCache
   std::vector<std::pair<uint32_t, uint32_t>>* record = nullptr;  // triangle pairs past the box tests, for a CandidateCache
+  std::vector<float>* record_gaps = nullptr;                      // ... and a lower bound on each one's distance
   const CollideOptions& o;
   QueryStats& stats;
   std::vector<IntersectPair>& pairs;
@@ -193,7 +194,19 @@ struct Query {
           continue;
         }
         if (record) {
+          // Pairs whose planes keep them farther apart than s cannot come within sep while the
+          // list lasts: left out. The rest keep that bound, so that a query from the list skips
+          // them unread while they stay apart (measured: most box-overlapping pairs of a resting
+          // contact lie a millimetre or more off each other's plane).
+          // (A zero-area triangle has no plane: listed with bound 0, tested as the plain query would.)
+          const double plane_bound = plane_gap(ka[i].id, ka[i].t, kb[j].id, kb[j].t);
+          const double planes = plane_bound == INFINITY ? 0.0 : plane_bound;
+          if (planes > s) {
+            if (track) bound(planes);
+            continue;
+          }
           record->push_back({ka[i].id, kb[j].id});
+          record_gaps->push_back(std::nextafter(float(planes), 0.0f));  // rounded down: still a lower bound
           // Exact tests only within the query's own cull distance: the skin's extra pairs are far
           // apart now, and their triangle_gap bounds cost a closest-point search each.
           const glm::dvec3 shrink(s - sep), lo = ka[i].lo + shrink, hi = ka[i].hi - shrink;  // A's box with sep
@@ -234,6 +247,19 @@ struct Query {
   // bounds alone left separations a thousand times below the true gap, so a resting pair's
   // certificate broke at every step). A zero-area triangle never makes a contact: no bound.
   double triangle_gap(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) const {
+    const double planes = plane_gap(ta_id, ta, tb_id, tb);
+    if (planes == INFINITY) return INFINITY;
+    const glm::dvec3 lo_a = glm::min(glm::min(ta.v[0], ta.v[1]), ta.v[2]), hi_a = glm::max(glm::max(ta.v[0], ta.v[1]), ta.v[2]);
+    const glm::dvec3 lo_b = glm::min(glm::min(tb.v[0], tb.v[1]), tb.v[2]), hi_b = glm::max(glm::max(tb.v[0], tb.v[1]), tb.v[2]);
+    const double g = std::max(planes, box_gap(lo_a, hi_a, lo_b, hi_b));
+    if (g >= gap) return g;  // cannot lower the bound
+    glm::dvec3 pa, pb;
+    return std::max(g, std::sqrt(closest_tri_tri(ta, tb, pa, pb)));
+  }
+
+  // The nearest vertex of one triangle beyond the other's plane, where all three lie beyond it
+  // (0 where both straddle): a lower bound on their distance. Zero area: INFINITY (never a contact).
+  double plane_gap(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) const {
     const glm::dvec3 na = a.triangle_normals[ta_id], nb = f.rotation * b.triangle_normals[tb_id];
     if (na == glm::dvec3(0.0) || b.triangle_normals[tb_id] == glm::dvec3(0.0)) return INFINITY;
     auto beyond = [](const glm::dvec3& n, const glm::dvec3& p, const Tri& t) {
@@ -242,12 +268,7 @@ struct Query {
       if (s0 < 0 && s1 < 0 && s2 < 0) return std::min({-s0, -s1, -s2});
       return 0.0;
     };
-    const glm::dvec3 lo_a = glm::min(glm::min(ta.v[0], ta.v[1]), ta.v[2]), hi_a = glm::max(glm::max(ta.v[0], ta.v[1]), ta.v[2]);
-    const glm::dvec3 lo_b = glm::min(glm::min(tb.v[0], tb.v[1]), tb.v[2]), hi_b = glm::max(glm::max(tb.v[0], tb.v[1]), tb.v[2]);
-    const double g = std::max({beyond(na, ta.v[0], tb), beyond(nb, tb.v[0], ta), box_gap(lo_a, hi_a, lo_b, hi_b)});
-    if (g >= gap) return g;  // cannot lower the bound
-    glm::dvec3 pa, pb;
-    return std::max(g, std::sqrt(closest_tri_tri(ta, tb, pa, pb)));
+    return std::max(beyond(na, ta.v[0], tb), beyond(nb, tb.v[0], ta));
   }
 
   static bool box_apart(const glm::dvec3& lo0, const glm::dvec3& hi0, const glm::dvec3& lo1, const glm::dvec3& hi1) {
@@ -273,8 +294,14 @@ struct Query {
 
   // The query again on a CandidateCache's triangle pairs (node_sep == sep): the same pairs that
   // run() would test exactly now, plus some it would cull, in its order. Each pair's boxes first.
-  void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list) {
-    for (const auto& [ta_id, tb_id] : list) {
+  void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, const std::vector<float>& gaps, double motion) {
+    for (size_t c = 0; c < list.size(); ++c) {
+      const double apart = double(gaps[c]) - motion;  // a lower bound on the pair's distance now
+      if (apart > sep) {
+        if (track) bound(apart);
+        continue;
+      }
+      const auto [ta_id, tb_id] = list[c];
       const Tri ta = detail::triangle(a, ta_id);
       const auto& iv = b.triangles[tb_id];
       const Tri tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
@@ -356,7 +383,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) abs_r[c][r] = float(std::abs(f.rotation[c][r]));
   const double sep = o.margin + a.cull_slop + b.cull_slop;
-  Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, b_in_a};
+  Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, b_in_a};
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
   if (cache && !o.boolean_only) {
@@ -373,7 +400,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       // candidates bound themselves. A separated pair near contact so keeps its certificate.
       q.bound(o.margin + cache->skin - motion + 0.05);
       out.stats.from_candidate_cache = true;
-      q.run_candidates(cache->candidates);
+      q.run_candidates(cache->candidates, cache->gaps, motion);
     } else {
       cache->clear();
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
@@ -381,9 +408,10 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       cache->skin = skin;
       q.node_sep = sep + cache->skin;
       q.record = &cache->candidates;
+      q.record_gaps = &cache->gaps;
       q.run();
       cache->valid = cache->candidates.size() <= detail::kMaxCachedCandidates;
-      if (!cache->valid) cache->candidates.clear();
+      if (!cache->valid) cache->candidates.clear(), cache->gaps.clear();
     }
   } else {
     q.run();

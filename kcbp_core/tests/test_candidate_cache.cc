@@ -94,6 +94,38 @@ TEST(CandidateCache, MarginQueriesMatchThePlainQuery) {
 
 // A ball hovering just above the ring: queries from the list still prove a separation, and it
 // never exceeds the true distance (the deepest contact of a query with a large margin).
+// Zero-area triangles (collapsed and collinear, on every triangle of the ring) have no plane:
+// listed like any other pair and tested as the plain query tests them.
+TEST(CandidateCache, ZeroAreaTrianglesMatchThePlainQuery) {
+  TriMesh ring = test::torus(1.0, 0.3, 40, 24);
+  const size_t nt = ring.triangles.size();
+  for (size_t t = 0; t < nt; ++t) {
+    const auto tri = ring.triangles[t];
+    const uint32_t mid = static_cast<uint32_t>(ring.vertices.size());
+    ring.vertices.push_back(0.5 * (ring.vertices[tri[0]] + ring.vertices[tri[1]]));
+    ring.triangles.push_back({tri[0], tri[0], tri[2]});  // collapsed
+    ring.triangles.push_back({tri[0], mid, tri[1]});     // collinear
+  }
+  const auto torus = build_mesh_bvh(ring, {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  CandidateCache cache;
+  CollideOptions o;
+  o.max_contacts = 8, o.want_pairs = true;
+  glm::dvec3 t(0, 0, std::sqrt(1.1 * 1.1 - 1.0) - 0.01);
+  int hits = 0;
+  for (int i = 0; i < 60; ++i) {
+    t.x += 1e-4;
+    const Pose pb = rotated(0.001 * i, {1, 2, 3}, t);
+    CollideResult plain, cached;
+    collide(*torus, Pose{}, *ball, pb, o, plain);
+    collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
+    expect_same(plain, cached, i);
+    EXPECT_FALSE(plain.contacts.empty());
+    hits += cached.stats.from_candidate_cache;
+  }
+  EXPECT_GT(hits, 30);
+}
+
 // A ball hovering above the ring, farther than the skin and within it: every separation (from
 // the list or from a traversal that makes one) is at most the true distance (the deepest contact
 // of a query with a large margin), and queries from the list still prove one.

@@ -133,8 +133,9 @@ struct CandidateCache {
   glm::dvec3 last_translation{0.0};
   double margin = -1, skin = 0;
   std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
+  std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed
   bool valid = false;
-  void clear() { valid = false, candidates.clear(); }
+  void clear() { valid = false, candidates.clear(), gaps.clear(); }
 };
 
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
