@@ -23,8 +23,10 @@
 namespace kcbp::detail {
 namespace {
 
-constexpr size_t kMaxCandidates = 48;        // distinct directions tried per patch
-constexpr size_t kMaxLensPoints = 1536;      // lens points measured per direction (evenly subsampled)
+// Measured (python -m kcbp.compare --suite convex, kcbp's own contacts; ball_torus step): 48 and
+// 1536 gave the same agreement as these at 7% more time, 16 and 256 lost 0.4% on cylinder-sphere.
+constexpr size_t kMaxCandidates = 24;        // distinct directions tried per patch
+constexpr size_t kMaxLensPoints = 512;      // lens points measured per direction (evenly subsampled)
 constexpr double kSameDirection = 0.99996;   // cos 0.5 deg: candidates closer than this are one
 
 // The lens (structure of arrays) and its extent along a direction, four independent min/max
