@@ -11,6 +11,7 @@
 #include "collide_internal.h"
 #include "kcbp/error.h"
 #include "kcbp/gjk.h"
+#include "thread_scratch.h"
 
 namespace kcbp {
 namespace {
@@ -352,6 +353,14 @@ struct Query {
   }
 };
 
+struct MeshQueryScratch {
+  std::vector<IntersectPair> pairs;
+  std::vector<NearPair> near;
+  std::vector<ContactCandidate> cands;
+  VertexCache b_in_a;
+  SlabFrame slabs_a, slabs_b;
+};
+
 void check_options(const CollideOptions& o) {
   if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide: margin must be finite and >= 0, got " + std::to_string(o.margin));
   if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
@@ -370,13 +379,14 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   // Scratch per thread (queries run concurrently, each on its own thread's): no heap traffic
   // once the vectors have grown.
-  thread_local std::vector<IntersectPair> pairs;
-  thread_local std::vector<NearPair> near;
-  thread_local std::vector<ContactCandidate> cands;
-  thread_local VertexCache b_in_a;
+  MeshQueryScratch& scratch = detail::thread_scratch<MeshQueryScratch>();
+  std::vector<IntersectPair>& pairs = scratch.pairs;
+  std::vector<NearPair>& near = scratch.near;
+  std::vector<ContactCandidate>& cands = scratch.cands;
+  VertexCache& b_in_a = scratch.b_in_a;
   pairs.clear(), near.clear(), cands.clear();
   b_in_a.clear(b.vertices.size());
-  thread_local SlabFrame slabs_a, slabs_b;
+  SlabFrame &slabs_a = scratch.slabs_a, &slabs_b = scratch.slabs_b;
   slabs_a.set(a, glm::transpose(f.rotation));
   slabs_b.set(b, f.rotation);
   glm::mat3 abs_r;

@@ -12,6 +12,7 @@
 #include "collide_internal.h"
 #include "kcbp/error.h"
 #include "kcbp/primitive_sdf.h"
+#include "thread_scratch.h"
 
 namespace kcbp {
 namespace {
@@ -86,6 +87,11 @@ struct PrimitiveCull {
   }
 };
 
+struct PrimitiveQueryScratch {
+  std::vector<Contact> found, found_in_a;
+  std::vector<ContactCandidate> cands;
+};
+
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
@@ -104,9 +110,10 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   const double cull_sep = o.margin * sdf_distance_ratio(prim) + a.cull_slop;
 
   // Scratch per thread (queries run concurrently): no heap traffic once grown.
-  thread_local std::vector<Contact> found;       // primitive frame
-  thread_local std::vector<Contact> found_in_a;  // A's frame (the sphere's contacts)
-  thread_local std::vector<ContactCandidate> cands;
+  PrimitiveQueryScratch& scratch = detail::thread_scratch<PrimitiveQueryScratch>();
+  std::vector<Contact>& found = scratch.found;            // primitive frame
+  std::vector<Contact>& found_in_a = scratch.found_in_a;  // A's frame (the sphere's contacts)
+  std::vector<ContactCandidate>& cands = scratch.cands;
   found.clear(), found_in_a.clear(), cands.clear();
   const bool sphere = prim.type == PrimitiveType::kSphere;
   // Node tests at cull distances (sphere, slabs): the query's, or enlarged by a skin.

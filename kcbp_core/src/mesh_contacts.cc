@@ -20,6 +20,7 @@
 #include <glm/geometric.hpp>
 
 #include "collide_internal.h"
+#include "thread_scratch.h"
 
 namespace kcbp::detail {
 namespace {
@@ -140,7 +141,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
                             const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out) {
   const uint32_t np = static_cast<uint32_t>(pairs.size());
   if (np == 0) return;
-  thread_local Scratch sc;  // per thread: queries run concurrently
+  Scratch& sc = thread_scratch<Scratch>();  // per thread: queries run concurrently
   // Patches: union pairs sharing a triangle of A or of B (each pair joins the first pair that
   // cut the same triangle; the partition does not depend on the order of the unions).
   std::vector<uint32_t>& parent = sc.parent;

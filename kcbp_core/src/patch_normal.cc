@@ -19,6 +19,7 @@
 #include <glm/geometric.hpp>
 
 #include "collide_internal.h"
+#include "thread_scratch.h"
 
 namespace kcbp::detail {
 namespace {
@@ -60,20 +61,31 @@ double width_along(const glm::dvec3& n, const Lens& lens, double give_up = INFIN
   return std::max({hi[0], hi[1], hi[2], hi[3]}) - std::min({lo[0], lo[1], lo[2], lo[3]});
 }
 
+struct Weighted {  // a candidate direction and the intersection curve length it carries
+  double w;
+  uint32_t order;  // its place in the patch: ties keep patch order
+  glm::dvec3 n;
+};
+
+struct NormalScratch {
+  Lens lens;
+  std::vector<Weighted> weighted;
+};
+
 }  // namespace
 
 glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens_in,
                               const glm::dvec3& fallback, double* out_width) {
-  thread_local Lens lens;  // per thread: queries run concurrently
+  NormalScratch& scratch = thread_scratch<NormalScratch>();  // per thread: queries run concurrently
+  Lens& lens = scratch.lens;
   lens.x.clear(), lens.y.clear(), lens.z.clear();
   const size_t stride = std::max<size_t>(1, lens_in.size() / kMaxLensPoints);
   for (size_t i = 0; i < lens_in.size(); i += stride) lens.x.push_back(lens_in[i].x), lens.y.push_back(lens_in[i].y), lens.z.push_back(lens_in[i].z);
   // Candidates by the length of intersection curve they carry, longest first (ties in patch
   // order): the faces that dominate the contact are tried before the cap cuts the list. Only
   // the head of that order is needed, so it is sorted a window at a time.
-  struct Weighted { double w; uint32_t order; glm::dvec3 n; };
-  thread_local std::vector<Weighted> weighted;
+  std::vector<Weighted>& weighted = scratch.weighted;
   weighted.clear();
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
