@@ -57,8 +57,27 @@ struct Scratch {
   Marks cut_a, cut_b;  // welded vertices of the cut triangles, per mesh
   Marks seen, votes;   // per patch and side: flood membership; a seed's "inside on every cut" vote
   Marks tri_a, tri_b;  // per triangle: the first pair that cuts it (patch building)
-  std::vector<uint32_t> parent, seeds, queue;
+  std::vector<uint32_t> parent, seeds, queue, radix;
+  std::vector<int> id_of;
+  std::vector<std::vector<uint32_t>> patches;  // kept with their capacity; the first `num_patches` are in use
+  std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
+  std::vector<glm::dvec3> lens;
+  std::vector<double> key;
 };
+
+// Ascending order of distinct 32-bit keys in three counting passes of 11 bits (8 KiB of
+// counters on the stack): the order std::sort gives, in linear time (measured: sorting a large
+// patch's seeds was 5% of nut_bolt's step).
+void radix_sort(std::vector<uint32_t>& v, std::vector<uint32_t>& tmp) {
+  tmp.resize(v.size());
+  for (int shift : {0, 11, 22}) {
+    uint32_t count[2049] = {0};
+    for (uint32_t x : v) ++count[((x >> shift) & 0x7ff) + 1];
+    for (int i = 0; i < 2048; ++i) count[i + 1] += count[i];
+    for (uint32_t x : v) tmp[count[(x >> shift) & 0x7ff]++] = x;
+    v.swap(tmp);
+  }
+}
 
 void mark_cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs, bool b_side, Marks& cut) {
   cut.clear(m.vertices.size());
@@ -85,7 +104,9 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
       else votes.value[w] &= in;
     }
   }
-  std::sort(sc.seeds.begin(), sc.seeds.end());  // seeds in vertex order: the flood's order, so ties resolve alike
+  // Seeds in vertex order: the flood's order, so ties resolve alike.
+  if (sc.seeds.size() > 256) radix_sort(sc.seeds, sc.radix);
+  else std::sort(sc.seeds.begin(), sc.seeds.end());
   Marks& seen = sc.seen;
   seen.clear(m.vertices.size());
   std::vector<uint32_t>& queue = sc.queue;
@@ -115,20 +136,23 @@ void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<do
                     [&](uint32_t i, uint32_t j) { return key[i] > key[j] || (key[i] == key[j] && i < j); });
   std::vector<uint32_t> kept(order.begin(), order.begin() + kRaysPerSide / 2);
   std::vector<double> d2(in.size(), INFINITY);
+  // Each pass updates the distances to the kept set and finds the farthest (the first of equals)
+  // in the same loop.
   auto update = [&](uint32_t k) {
-    for (size_t i = 0; i < in.size(); ++i) {
+    uint32_t best = 0;
+    for (uint32_t i = 0; i < in.size(); ++i) {
       const glm::dvec3 d = in[i].second - in[k].second;
       d2[i] = std::min(d2[i], glm::dot(d, d));
-    }
-  };
-  for (uint32_t k : kept) update(k);
-  while (kept.size() < kRaysPerSide) {
-    uint32_t best = 0;
-    for (uint32_t i = 1; i < in.size(); ++i)
       if (d2[i] > d2[best]) best = i;
+    }
+    return best;
+  };
+  uint32_t best = 0;
+  for (uint32_t k : kept) best = update(k);
+  while (kept.size() < kRaysPerSide) {
     if (d2[best] == 0) break;
     kept.push_back(best);
-    update(best);
+    best = update(best);
   }
   std::vector<std::pair<uint32_t, glm::dvec3>> out;
   for (uint32_t k : kept) out.push_back(in[k]);
@@ -156,12 +180,18 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       else parent[find(parent, i)] = find(parent, first.value[t]);
     }
   }
-  std::vector<std::vector<uint32_t>> patches;
+  std::vector<std::vector<uint32_t>>& patches = sc.patches;
+  size_t num_patches = 0;
   {
-    std::vector<int> id_of(np, -1);
+    std::vector<int>& id_of = sc.id_of;
+    id_of.assign(np, -1);
     for (uint32_t i = 0; i < np; ++i) {
       const uint32_t r = find(parent, i);
-      if (id_of[r] < 0) id_of[r] = static_cast<int>(patches.size()), patches.emplace_back();
+      if (id_of[r] < 0) {
+        id_of[r] = static_cast<int>(num_patches++);
+        if (patches.size() < num_patches) patches.emplace_back();
+        patches[id_of[r]].clear();
+      }
       patches[id_of[r]].push_back(i);
     }
   }
@@ -169,11 +199,11 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
   mark_cut_vertices(b, pairs, true, sc.cut_b);
   const double scale = std::max(a.length_scale, b.length_scale);
   const glm::dmat3 rt = glm::transpose(f.rotation);
-  std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
-  std::vector<glm::dvec3> lens;
-  std::vector<double> key;
+  std::vector<std::pair<uint32_t, glm::dvec3>>&in_b = sc.in_b, &in_a = sc.in_a;
+  std::vector<glm::dvec3>& lens = sc.lens;
+  std::vector<double>& key = sc.key;
 
-  for (size_t pid = 0; pid < patches.size(); ++pid) {
+  for (size_t pid = 0; pid < num_patches; ++pid) {
     const auto& patch = patches[pid];
     glm::dvec3 sum(0.0), sum_a(0.0), lo(INFINITY), hi(-INFINITY);
     for (uint32_t pi : patch) {

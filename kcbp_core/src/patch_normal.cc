@@ -87,6 +87,7 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
   // the head of that order is needed, so it is sorted a window at a time.
   std::vector<Weighted>& weighted = scratch.weighted;
   weighted.clear();
+  weighted.reserve(2 * patch.size());
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
     const double w = glm::length(p.q - p.p);
