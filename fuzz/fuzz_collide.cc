@@ -1,5 +1,7 @@
 // libFuzzer: BVH queries under arbitrary poses, margins and caps, mesh against mesh and mesh
-// against every primitive. Contacts must be finite, unit-normal, within the cap and the margin.
+// against every primitive. Contacts must be finite, unit-normal, within the cap and the margin;
+// with a candidate cache (kept across inputs, and asked again after a small move) they must be
+// the plain query's, bit for bit.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -68,16 +70,37 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.max_contacts = 1 + take<uint8_t>(data, size) % 50;
   o.want_pairs = mode & 8;
   o.boolean_only = mode & 16;
+  const double nudge = std::fmod(take<double>(data, size), 1e-3);  // the second pose's move (NaN: none)
   kcbp::CollideResult r;
+  static kcbp::CandidateCache cache;  // across inputs: any sequence of poses
+  kcbp::Primitive p;
+  p.type = static_cast<kcbp::PrimitiveType>((mode & 7) % 5);
+  p.size = glm::dvec3(0.05 + std::fabs(std::fmod(t[0] * 7, 0.5)), 0.05 + std::fabs(std::fmod(t[1] * 7, 0.5)),
+                      0.05 + std::fabs(std::fmod(t[2] * 7, 0.5)));
+  auto query = [&](const kcbp::Pose& pose, kcbp::CollideResult& out, kcbp::CandidateCache* c) {
+    if ((mode & 7) == 0) kcbp::collide(*shapes.ring, pa, *shapes.ball, pose, o, out, c);
+    else kcbp::collide(*shapes.ring, pa, p, pose, o, out, c);
+  };
+  auto same = [](const kcbp::CollideResult& x, const kcbp::CollideResult& y) {
+    if (x.intersect != y.intersect || x.contacts.size() != y.contacts.size() || x.pairs != y.pairs) return false;
+    for (size_t i = 0; i < x.contacts.size(); ++i) {
+      const kcbp::Contact &a = x.contacts[i], &b = y.contacts[i];
+      if (a.pos != b.pos || a.normal != b.normal || a.dist != b.dist || a.tri_a != b.tri_a || a.tri_b != b.tri_b) return false;
+    }
+    return true;
+  };
   try {
-    if ((mode & 7) == 0) {
-      kcbp::collide(*shapes.ring, pa, *shapes.ball, pb, o, r);
-    } else {
-      kcbp::Primitive p;
-      p.type = static_cast<kcbp::PrimitiveType>((mode & 7) % 5);
-      p.size = glm::dvec3(0.05 + std::fabs(std::fmod(t[0] * 7, 0.5)), 0.05 + std::fabs(std::fmod(t[1] * 7, 0.5)),
-                          0.05 + std::fabs(std::fmod(t[2] * 7, 0.5)));
-      kcbp::collide(*shapes.ring, pa, p, pb, o, r);
+    query(pb, r, nullptr);
+    if (mode & 32) {
+      kcbp::CollideResult cached;
+      query(pb, cached, &cache);
+      if (!same(r, cached)) __builtin_trap();
+      kcbp::Pose moved = pb;
+      moved.translation += glm::dvec3(std::isfinite(nudge) ? nudge : 0.0);
+      kcbp::CollideResult plain_moved;
+      query(moved, plain_moved, nullptr);
+      query(moved, cached, &cache);
+      if (!same(plain_moved, cached)) __builtin_trap();
     }
   } catch (const kcbp::InputError&) {
     return 0;
