@@ -25,7 +25,8 @@ struct Timing {
   std::string error;
 };
 
-// Warm up into contact (the first `settle` seconds), then time `steps` steps.
+// Warm up into contact (the first `settle` seconds), then time `steps` steps; scenes with
+// actuators follow their script (ScriptedControls) throughout.
 Timing Measure(const std::string& path, Variant variant, bool decomposition, double settle, int steps) {
   Timing t;
   double compile_s = 0;
@@ -33,9 +34,9 @@ Timing Measure(const std::string& path, Variant variant, bool decomposition, dou
   if (!m) return t;
   t.compile_ms = 1e3 * compile_s;
   DataPtr d(mj_makeData(m.get()));
-  while (d->time < settle) mj_step(m.get(), d.get());
+  while (d->time < settle) ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
   auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < steps; ++i) mj_step(m.get(), d.get());
+  for (int i = 0; i < steps; ++i) ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
   t.step_us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
   t.ncon = d->ncon;
   t.ok = true;
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
       {"mug_peg.xml", "mug_peg_decomposition.xml", 0.5}, {"peg_in_hole.xml", nullptr, 0.3},
       {"bowl_stack.xml", nullptr, 0.5},        {"nut_bolt.xml", nullptr, 0.05},
       {"mug_hook.xml", "mug_hook_decomposition.xml", 0.5},
+      {"gripper_mug.xml", nullptr, 1.0},  // timed while the closed pads hold the mug
   };
   std::vector<Scene> chosen;
   for (int i = 1; i < argc; ++i) {

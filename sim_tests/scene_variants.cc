@@ -1,5 +1,6 @@
 #include "scene_variants.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -103,6 +104,13 @@ ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, co
   }
   replace("meshdir=\"../", "meshdir=\"" + ModelsDir() + "/");  // parsed from a string: no file to be relative to
   return LoadXmlString(xml, error);
+}
+
+void ScriptedControls(const mjModel* m, mjData* d) {
+  const int lift = mj_name2id(m, mjOBJ_ACTUATOR, "lift"), fingers = mj_name2id(m, mjOBJ_ACTUATOR, "fingers_actuator");
+  if (lift < 0 || fingers < 0) return;
+  d->ctrl[lift] = -0.075 * std::min(1.0, d->time / 0.5);
+  d->ctrl[fingers] = d->time < 0.6 ? 0.0 : 255 * std::min(1.0, (d->time - 0.6) / 0.3);
 }
 
 ModelPtr LoadXmlString(const std::string& xml, std::string* error) {

@@ -28,6 +28,10 @@ ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error,
 // The scene as written, with <config key="KEY" value="VALUE"/> added to its kcbp.collision
 // instance (written <instance name="kcbp"/> in every scene of models/scenes/).
 ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, const std::string& value, std::string* error);
+// The scripted actuation of scenes that have actuators, to call before each mj_step: for
+// gripper_mug.xml (actuators "lift" and "fingers_actuator") descend 75 mm in 0.5 s, then close
+// from 0.6 s on, so that the pads squeeze the mug; nothing for the other scenes.
+void ScriptedControls(const mjModel* m, mjData* d);
 // Compiles inline MJCF (no files needed: builtin meshes only).
 ModelPtr LoadXmlString(const std::string& xml, std::string* error);
 

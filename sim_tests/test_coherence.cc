@@ -20,19 +20,10 @@ struct Stepped {
   int kcbp_contacts = 0;  // contacts of mesh pairs and mesh-primitive pairs (not planes) over the run
 };
 
-// The gripper scene's actuators, where it has them: descend 75 mm in 0.5 s, then close (the
-// script of test_manipulation without the lift), so that the pads squeeze the mug.
-void Drive(const mjModel* m, mjData* d) {
-  const int lift = mj_name2id(m, mjOBJ_ACTUATOR, "lift"), fingers = mj_name2id(m, mjOBJ_ACTUATOR, "fingers_actuator");
-  if (lift < 0 || fingers < 0) return;
-  d->ctrl[lift] = -0.075 * std::min(1.0, d->time / 0.5);
-  d->ctrl[fingers] = d->time < 0.6 ? 0.0 : 255 * std::min(1.0, (d->time - 0.6) / 0.3);
-}
-
 Stepped Step(const mjModel* m, mjData* d, int steps) {
   Stepped r;
   for (int i = 0; i < steps; ++i) {
-    Drive(m, d);
+    ScriptedControls(m, d);
     mj_step(m, d);
     r.qpos.insert(r.qpos.end(), d->qpos, d->qpos + m->nq);
     for (int c = 0; c < d->ncon; ++c) {
