@@ -33,21 +33,35 @@ std::vector<uint32_t> weld_by_position(const std::vector<glm::dvec3>& v) {
 // its reverse once. *out_volume gets the enclosed volume (signed by orientation).
 bool closed_oriented(const TriMesh& mesh, double* out_volume) {
   const std::vector<uint32_t> weld = weld_by_position(mesh.vertices);
-  std::vector<std::pair<uint32_t, uint32_t>> edges;
-  edges.reserve(3 * mesh.triangles.size());
+  const size_t nv = mesh.vertices.size();
   double volume = 0.0;
+  // Directed edges bucketed by their first vertex (counting, then each short list sorted):
+  // linear where one sort of all 3T edges was most of this check (measured on a 5k-triangle bowl).
+  std::vector<uint32_t> begin(nv + 1, 0);
   for (const auto& t : mesh.triangles) {
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
-      if (a != b) edges.push_back({a, b});  // a degenerate triangle's collapsed edge joins nothing
+      if (a != b) ++begin[a + 1];  // a degenerate triangle's collapsed edge joins nothing
     }
     volume += glm::dot(mesh.vertices[t[0]], glm::cross(mesh.vertices[t[1]], mesh.vertices[t[2]])) / 6.0;
   }
-  std::sort(edges.begin(), edges.end());
-  for (size_t i = 0; i < edges.size(); ++i) {
-    if (i + 1 < edges.size() && edges[i + 1] == edges[i]) return false;  // a directed edge used twice
-    if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(edges[i].second, edges[i].first))) return false;
+  for (size_t v = 0; v < nv; ++v) begin[v + 1] += begin[v];
+  std::vector<uint32_t> to(begin[nv]), fill(begin.begin(), begin.end() - 1);
+  for (const auto& t : mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
+      if (a != b) to[fill[a]++] = b;
+    }
+  for (size_t v = 0; v < nv; ++v) {
+    std::sort(to.begin() + begin[v], to.begin() + begin[v + 1]);
+    for (uint32_t i = begin[v]; i + 1 < begin[v + 1]; ++i)
+      if (to[i] == to[i + 1]) return false;  // a directed edge used twice
   }
+  for (size_t v = 0; v < nv; ++v)
+    for (uint32_t i = begin[v]; i < begin[v + 1]; ++i) {  // its reverse, once
+      const uint32_t w = to[i];
+      if (!std::binary_search(to.begin() + begin[w], to.begin() + begin[w + 1], static_cast<uint32_t>(v))) return false;
+    }
   *out_volume = volume;
   return true;
 }
