@@ -83,7 +83,7 @@ struct Field {
 
 std::string InstanceConfig::BuildKey() const {
   return std::to_string(k) + "/" + std::to_string(keep) + "/" + std::to_string(grid) + "/" +
-         std::to_string(leaf) + "/" + backend + "/" + gl;
+         std::to_string(leaf) + "/" + backend + "/" + gl + "/" + quality;
 }
 
 bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error) {
@@ -98,6 +98,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
   if (!f.Choice("backend", {"auto", "cpu", "gl-zbuffer", "gl-pingpong", "gl-compute"}, &config->backend))
     return false;
   if (!f.Choice("gl", {"auto", "egl", "osmesa"}, &config->gl)) return false;
+  if (!f.Choice("quality", {"low", "medium", "high"}, &config->quality)) return false;
   if (!f.Int("maxcontact", 1, 64, &config->maxcontact, {0})) return false;
   if (!f.Int("vis_depth", 0, 64, &config->vis_depth, {-1})) return false;
   if (!f.Int("vis_geom", 0, m->ngeom - 1 < 0 ? 0 : static_cast<int>(m->ngeom - 1), &config->vis_geom, {-1}))

@@ -9,9 +9,10 @@
 namespace kcbp::plugin {
 
 // Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
-inline constexpr int kNumConfigKeys = 12;
+inline constexpr int kNumConfigKeys = 13;
 inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
-    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex", "coherence"};
+    "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex", "coherence",
+    "quality"};
 
 struct InstanceConfig {
   std::string name;         // instance name from MJCF, used in every message
@@ -22,6 +23,10 @@ struct InstanceConfig {
   int leaf = 4;             // triangles per leaf, [1, 64]
   std::string backend = "auto";  // support search: auto, cpu, gl-zbuffer, gl-pingpong, gl-compute
   std::string gl = "auto";       // GL context for the gl-* backends: auto, egl, osmesa
+  // BVH topology quality (kcbp::MeshBvhOptions::quality): low, medium, high. Low by default:
+  // compile time is a load-time cost every user pays, and steps run mostly from the candidate
+  // cache, where the tree's quality does not show (see plugin/README.md for the measurements).
+  std::string quality = "low";
   // How each pair is answered.
   int maxcontact = 0;       // contacts per pair, [1, 64], further clamped to mj_maxContact; 0: the cap
   // Visualisation: the BVH nodes at this depth (0 = root) are drawn; -1: off.

@@ -235,6 +235,9 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
       options.keep = c.keep;
       options.grid = c.grid;
       options.leaf = c.leaf;
+      options.quality = c.quality == "high"     ? MeshBvhOptions::Quality::kHigh
+                        : c.quality == "medium" ? MeshBvhOptions::Quality::kMedium
+                                                : MeshBvhOptions::Quality::kLow;
       auto& search = searches[c.BuildKey()];
       if (!search) search = MakeSearch(c, tri.vertices.size());
       options.search = search.get();  // null: the core's fast CPU search

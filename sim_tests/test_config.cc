@@ -64,7 +64,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadValue{"maxcontact", "-2", "an integer in [1, 64] or 0"},
                       BadValue{"vis_depth", "x", "an integer in [0, 64] or -1"},
                       BadValue{"verbose", "yes", "one of 0, 1, true, false"},
-                      BadValue{"convex", "hull", "one of mujoco, kcbp"}));
+                      BadValue{"convex", "hull", "one of mujoco, kcbp"},
+                      BadValue{"coherence", "on", "one of 0, 1, true, false"},
+                      BadValue{"quality", "best", "one of low, medium, high"}));
 
 TEST_F(ConfigTest, UnknownKeyIsMujocosCompileError) {
   EXPECT_NE(CompileError(TorusBallXml(R"(<config key="kk" value="1"/>)")), "");

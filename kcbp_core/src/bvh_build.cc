@@ -198,7 +198,9 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   }
   RTCBVH ebvh = rtcNewBVH(embree_device());
   RTCBuildArguments args = rtcDefaultBuildArguments();
-  args.buildQuality = RTC_BUILD_QUALITY_MEDIUM;
+  args.buildQuality = options.quality == MeshBvhOptions::Quality::kLow    ? RTC_BUILD_QUALITY_LOW
+                      : options.quality == MeshBvhOptions::Quality::kHigh ? RTC_BUILD_QUALITY_HIGH
+                                                                          : RTC_BUILD_QUALITY_MEDIUM;
   args.maxBranchingFactor = 2;
   args.maxDepth = 64;  // the pair traversal's fixed stack is sized from this (collide_mesh.cc)
   // Leaves of exactly `leaf` triangles where the mesh allows: SAH with unit costs would split

@@ -54,6 +54,11 @@ struct MeshBvhOptions {
   // on inner nodes loses to the slab tests on query time (bench_collide). Leaves always keep
   // their triangles' vertices, so GJK runs on leaf pairs either way.
   bool inner_vertices = false;
+  // Embree's build quality for the topology. Measured (kcbp_bench_collide, k = 26): kLow (its
+  // Morton builder) builds 20-25% faster; cold queries on resting contact are 0-28% slower (deep
+  // overlaps up to 20%), queries from a candidate cache no slower (scene steps within 4%).
+  enum class Quality { kLow, kMedium, kHigh };
+  Quality quality = Quality::kMedium;
 };
 
 struct BvhStats {
