@@ -320,9 +320,12 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     }
     const glm::dvec3 c = (box_lo[i] + box_hi[i]) * 0.5;
     n.center = glm::vec3(c);
-    double r = 0;
-    for (const auto& v : verts) r = std::max(r, glm::length(v - glm::dvec3(n.center)));
-    n.radius = round_up(r + b.cull_slop);
+    double r2 = 0;  // squared: one square root per node (it is monotonic and correctly rounded: the same radius)
+    for (const auto& v : verts) {
+      const glm::dvec3 d = v - glm::dvec3(n.center);
+      r2 = std::max(r2, glm::dot(d, d));
+    }
+    n.radius = round_up(std::sqrt(r2) + b.cull_slop);
     for (int a = 0; a < 3; ++a)
       n.half[a] = round_up(std::max(box_hi[i][a] - double(n.center[a]), double(n.center[a]) - box_lo[i][a]) + b.cull_slop);
     n.vert_first = static_cast<uint32_t>(b.node_vertices.size());
