@@ -16,9 +16,9 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Core, GL and fuzz-replay tests with leak checking (third-party GL allocations suppressed).
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp \
   ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -R '^(test_|fuzz_replay_)'
-# The plugin inside MuJoCo: configs, contacts, dispatch, lifecycle and manipulation scenes. LSan's
+# The plugin inside MuJoCo: coherence, configs, contacts, dispatch, lifecycle and manipulation scenes. LSan's
 # exit-time scan is off here (it crashes on MuJoCo's worker threads); memory growth over load and
 # free cycles is tested by sim_test_memory in the normal build.
 ASAN_OPTIONS=detect_leaks=0 \
-  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -R '^sim_test_(config|contacts|dispatch|lifecycle|manipulation)$'
+  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -R '^sim_test_(coherence|config|contacts|dispatch|lifecycle|manipulation)$'
 scripts/fuzz.sh "$build" "$seconds"
