@@ -222,9 +222,20 @@ BuildResult build_from_normals(const std::vector<glm::dvec3>& points, std::vecto
   return out;
 }
 
-BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions& options, const std::string& what) {
+namespace {
+
+// Steps 1-3 of build_kcbp, with their timings and statistics.
+struct Normals {
+  std::vector<glm::dvec3> normals;
+  double approx_ms = 0, kmeans_ms = 0, refine_ms = 0;
+  KmeansStatus kmeans;
+  int faces = 0;
+};
+
+Normals make_normals(const std::vector<glm::dvec3>& points, const BuildOptions& options, const std::string& what) {
   check_build_options(options);
   check_point_set(points, what);
+  Normals out;
   auto t0 = Clock::now();
   ApproxHull approx;
   try {
@@ -235,19 +246,28 @@ BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions
     approx.hull = exact_hull(points, what.c_str());
     approx.extreme_points = approx.hull.source;
   }
-  const double approx_ms = ms_since(t0);
+  out.approx_ms = ms_since(t0);
   t0 = Clock::now();
   const std::vector<HullFace> faces = approx.hull.merged_faces();
-  KmeansStatus kmeans;
-  std::vector<glm::dvec3> normals = cluster_normals(faces, options.k, resolve_keep(options), options.kmeans, &kmeans);
-  const double kmeans_ms = ms_since(t0);
+  out.normals = cluster_normals(faces, options.k, resolve_keep(options), options.kmeans, &out.kmeans);
+  out.faces = static_cast<int>(faces.size());
+  out.kmeans_ms = ms_since(t0);
   t0 = Clock::now();
-  {
-    double volume = INFINITY;
-    normals = refine_normals(approx.hull.points, normals, options.refine_iterations, &volume);
-  }
-  const double refine_ms = ms_since(t0);
+  double volume = INFINITY;
+  out.normals = refine_normals(approx.hull.points, out.normals, options.refine_iterations, &volume);
+  out.refine_ms = ms_since(t0);
+  return out;
+}
 
+}  // namespace
+
+std::vector<glm::dvec3> kcbp_normals(const std::vector<glm::dvec3>& points, const BuildOptions& options, const std::string& what) {
+  return make_normals(points, options, what).normals;
+}
+
+BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions& options, const std::string& what) {
+  Normals made = make_normals(points, options, what);
+  const std::vector<glm::dvec3>& normals = made.normals;
   BuildResult out;
   try {
     out = build_from_normals(points, normals, options.search, what);
@@ -271,11 +291,11 @@ BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions
       out.timings.search_ms += dop.timings.search_ms, out.timings.intersect_ms += dop.timings.intersect_ms;
     }
   }
-  out.timings.approx_hull_ms = approx_ms;
-  out.timings.kmeans_ms = kmeans_ms;
-  out.timings.refine_ms = refine_ms;
-  out.kmeans = kmeans;
-  out.approx_hull_faces = static_cast<int>(faces.size());
+  out.timings.approx_hull_ms = made.approx_ms;
+  out.timings.kmeans_ms = made.kmeans_ms;
+  out.timings.refine_ms = made.refine_ms;
+  out.kmeans = made.kmeans;
+  out.approx_hull_faces = made.faces;
   return out;
 }
 

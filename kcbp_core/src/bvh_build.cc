@@ -84,7 +84,7 @@ std::vector<glm::dvec3> node_normals(const TriMesh& mesh, const MeshBvhOptions& 
     b.refine_iterations = o.refine_iterations;
     b.search = o.search;
     try {
-      return build_kcbp(mesh.vertices, b, mesh.name).polytope.normals;
+      return kcbp_normals(mesh.vertices, b, mesh.name);
     } catch (const InputError&) {
       // A flat or tiny mesh has no k-CBP of its own; its nodes still get the equal-area set.
     }

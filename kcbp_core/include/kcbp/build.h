@@ -44,6 +44,12 @@ void check_build_options(const BuildOptions& options);
 BuildResult build_kcbp(const std::vector<glm::dvec3>& points, const BuildOptions& options,
                        const std::string& what = "point set");
 
+// Steps 1-3 alone: the k normals, without the support search, the intersection and the k-DOP's
+// competition (a BVH, whose node volumes are boxes clipped by its mesh's normals, needs no more:
+// measured, the same node tests per query for 10-35% less build time; kcbp_bench_collide).
+std::vector<glm::dvec3> kcbp_normals(const std::vector<glm::dvec3>& points, const BuildOptions& options,
+                                     const std::string& what = "point set");
+
 // The baselines, with the same search and intersection: a k-DOP (k in 6, 14, 18, 26), and the
 // equal-area normals of the sphere partition without clustering.
 BuildResult build_kdop(const std::vector<glm::dvec3>& points, int k, const std::string& what = "point set",
