@@ -99,6 +99,8 @@ ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
 
 std::vector<HullFace> ConvexHull::merged_faces() const {
   // Union adjacent triangles whose planes agree to rounding; CGAL triangulates planar facets.
+  // Edges are 64-bit keys (from << 32 | to) in sorted vectors, not std::maps: measured, the
+  // maps' allocations were most of this function and a tenth of a small model's kcbp build.
   const size_t nt = triangles.size();
   std::vector<glm::dvec3> normal(nt);
   std::vector<double> area(nt);
@@ -107,50 +109,71 @@ std::vector<HullFace> ConvexHull::merged_faces() const {
     area[t] = 0.5 * glm::length(cr);
     normal[t] = area[t] > 0 ? cr / (2.0 * area[t]) : glm::dvec3(0.0);
   }
+  auto key = [](uint32_t from, uint32_t to) { return uint64_t(from) << 32 | to; };
   std::vector<uint32_t> parent(nt);
   std::iota(parent.begin(), parent.end(), 0u);
   auto find = [&](uint32_t x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
-  std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge_owner;
+  std::vector<std::pair<uint64_t, uint32_t>> edge_owner;  // (directed edge, triangle), sorted; a repeated edge keeps its last triangle
+  edge_owner.reserve(3 * nt);
   for (size_t t = 0; t < nt; ++t)
-    for (int e = 0; e < 3; ++e) edge_owner[{triangles[t][e], triangles[t][(e + 1) % 3]}] = static_cast<uint32_t>(t);
+    for (int e = 0; e < 3; ++e) edge_owner.push_back({key(triangles[t][e], triangles[t][(e + 1) % 3]), static_cast<uint32_t>(t)});
+  std::stable_sort(edge_owner.begin(), edge_owner.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  auto owner = [&](uint64_t k) -> int64_t {  // the last triangle with that edge, as a std::map overwritten in order
+    auto it = std::upper_bound(edge_owner.begin(), edge_owner.end(), k, [](uint64_t v, const auto& x) { return v < x.first; });
+    return it != edge_owner.begin() && std::prev(it)->first == k ? std::prev(it)->second : -1;
+  };
   constexpr double kParallel = 1e-12;  // 1 - cos: planes that agree to about 1e-6 rad
   for (size_t t = 0; t < nt; ++t)
     for (int e = 0; e < 3; ++e) {
-      auto it = edge_owner.find({triangles[t][(e + 1) % 3], triangles[t][e]});
-      if (it != edge_owner.end() && glm::dot(normal[t], normal[it->second]) > 1.0 - kParallel)
-        parent[find(static_cast<uint32_t>(t))] = find(it->second);
+      const int64_t o = owner(key(triangles[t][(e + 1) % 3], triangles[t][e]));
+      if (o >= 0 && glm::dot(normal[t], normal[o]) > 1.0 - kParallel) parent[find(static_cast<uint32_t>(t))] = find(static_cast<uint32_t>(o));
     }
-  std::map<uint32_t, size_t> face_of_root;
+  std::vector<int64_t> face_of_root(nt, -1);
   std::vector<HullFace> faces;
   std::vector<std::vector<uint32_t>> members;
   for (size_t t = 0; t < nt; ++t) {
     const uint32_t r = find(static_cast<uint32_t>(t));
-    auto [it, fresh] = face_of_root.emplace(r, faces.size());
-    if (fresh) faces.emplace_back(), members.emplace_back();
-    HullFace& f = faces[it->second];
+    if (face_of_root[r] < 0) face_of_root[r] = static_cast<int64_t>(faces.size()), faces.emplace_back(), members.emplace_back();
+    HullFace& f = faces[face_of_root[r]];
     f.normal += normal[t] * area[t];
     f.area += area[t];
-    members[it->second].push_back(static_cast<uint32_t>(t));
+    members[face_of_root[r]].push_back(static_cast<uint32_t>(t));
   }
+  std::vector<uint64_t> inside;
+  std::vector<std::pair<uint32_t, uint32_t>> next;  // boundary edges (from, to), sorted by from
   for (size_t i = 0; i < faces.size(); ++i) {
     HullFace& f = faces[i];
     const double len = glm::length(f.normal);
     f.normal = len > 0 ? f.normal / len : normal[members[i][0]];
-    // Boundary loop: directed edges whose reverse is not in the same face, chained.
-    std::map<uint32_t, uint32_t> next;
-    std::map<std::pair<uint32_t, uint32_t>, bool> inside;
+    // Boundary loop: directed edges whose reverse is not in the same face, chained from the
+    // lowest vertex (a vertex with two boundary edges out keeps the one to the higher vertex).
+    inside.clear(), next.clear();
     for (uint32_t t : members[i])
-      for (int e = 0; e < 3; ++e) inside[{triangles[t][e], triangles[t][(e + 1) % 3]}] = true;
-    for (const auto& [edge, unused] : inside)
-      if (!inside.count({edge.second, edge.first})) next[edge.first] = edge.second;
+      for (int e = 0; e < 3; ++e) inside.push_back(key(triangles[t][e], triangles[t][(e + 1) % 3]));
+    std::sort(inside.begin(), inside.end());
+    inside.erase(std::unique(inside.begin(), inside.end()), inside.end());
+    for (uint64_t edge : inside) {
+      const uint32_t from = uint32_t(edge >> 32), to = uint32_t(edge);
+      if (std::binary_search(inside.begin(), inside.end(), key(to, from))) continue;
+      if (!next.empty() && next.back().first == from) next.back().second = to;
+      else next.push_back({from, to});
+    }
     if (next.empty()) continue;
-    uint32_t start = next.begin()->first, v = start;
+    auto successor = [&](uint32_t v) -> int64_t {
+      auto it = std::lower_bound(next.begin(), next.end(), std::make_pair(v, 0u), [](const auto& x, const auto& y) { return x.first < y.first; });
+      return it != next.end() && it->first == v ? it->second : -1;
+    };
+    const uint32_t start = next.front().first;
+    uint32_t v = start;
     do {
       f.vertices.push_back(v);
-      v = next[v];
+      const int64_t w = successor(v);
+      if (w < 0) break;  // an open chain (not on a closed hull): the path so far
+      v = static_cast<uint32_t>(w);
     } while (v != start && f.vertices.size() <= next.size());
   }
   return faces;
 }
 
 }  // namespace kcbp
+
