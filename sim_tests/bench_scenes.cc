@@ -56,11 +56,20 @@ void EvictKcbpBuildCache() {
 // Compile time with MuJoCo's asset cache emptied first: what a program pays the first time it loads
 // the scene (mesh files read and their hulls computed), beside the warm figures above.
 double ColdCompileMs(const std::string& path, Variant variant) {
-  mj_clearCache(mj_getCache());
-  std::string error;
-  double compile_s = 0;
-  ModelPtr m = LoadScene(path, variant, &error, &compile_s);
-  return m ? 1e3 * compile_s : -1.0;
+  // The median of five (a single cold compile varied by 20% from run to run here), each with
+  // MuJoCo's asset cache emptied and kcbp's build cache holding another model.
+  std::vector<double> ms;
+  for (int i = 0; i < 5; ++i) {
+    EvictKcbpBuildCache();
+    mj_clearCache(mj_getCache());
+    std::string error;
+    double compile_s = 0;
+    ModelPtr m = LoadScene(path, variant, &error, &compile_s);
+    if (!m) return -1.0;
+    ms.push_back(1e3 * compile_s);
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
 }
 
 struct Scene {
