@@ -26,7 +26,7 @@ inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3&
 // The skin of a new list from the motion per query and the size of the smaller shape: a
 // thousandth of that size (a resting pair keeps its list for good), or three times the motion
 // per query (a moving pair makes a new list every few queries instead of every query), at most a
-// twentieth of the size (a larger skin reaches too many leaf pairs to pay).
+// twentieth of the size (a larger skin lists too many candidates to pay).
 // Measured (kcbp_bench_scenes, step kcbp/hull at 1e-3 / 3e-4 / 1e-4): ball_torus 28 / 28 / 31,
 // bowl_stack 16 / 17 / 22, nut_bolt 142 / 133 / 134, peg_in_hole 1.6 / 1.4 / 1.6.
 constexpr double kMinSkin = 1e-3;
@@ -36,7 +36,7 @@ inline double skin_for(double size, double motion_per_query) {
 }
 
 // A list made with a skin this many times what the pair's motion now asks for is remade: it
-// holds many more leaf pairs than a new traversal reaches (a pair that slowed down or came to rest).
+// holds many more candidates than a new traversal reaches (a pair that slowed down or came to rest).
 constexpr double kOversizedSkin = 4.0;
 
 constexpr size_t kMaxCachedCandidates = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
