@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -86,6 +88,44 @@ void check_ply_header(const std::string& path) {
   throw InputError(path + ": bad PLY header: no 'end_header'");
 }
 
+// CGAL 5.5's OFF reader trusts the header's counts too: it sizes halfedges as
+// int(2.1 * (vertices + facets + 10)) (File_header_OFF_impl.h), undefined behaviour for counts past
+// about 10^9 (found by fuzzing a binary header). Read the magic word and the counts here first:
+// counts are refused beyond 2^28 (the mesh limits refuse far less later), and binary OFF, whose
+// counts are raw integers, is refused with a clear message (it is rare; ASCII OFF and the other
+// formats cover it).
+void check_off_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  auto next = [&](std::string& word) {  // the next word, skipping '#' comments to the end of line
+    while (in >> word) {
+      if (word[0] != '#') return true;
+      std::string rest;
+      std::getline(in, rest);
+    }
+    return false;
+  };
+  std::string magic;
+  if (!next(magic) || magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0)
+    throw InputError(path + ": not an OFF file (the first word is not OFF, COFF, NOFF, STOFF, 4OFF, nOFF or alike)");
+  std::string word;
+  std::vector<long long> counts;
+  const bool dimension = magic.find('n') != std::string::npos;  // nOFF: the dimension comes first
+  while (counts.size() < (dimension ? 4u : 3u)) {
+    if (!next(word)) throw InputError(path + ": bad OFF header: the vertex, face and edge counts are missing");
+    if (counts.empty() && word == "BINARY")
+      throw InputError(path + ": binary OFF files are not supported (write it as ASCII OFF, OBJ, STL or PLY)");
+    char* end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(word.c_str(), &end, 10);
+    if (end == word.c_str() || *end != '\0' || errno != 0)
+      throw InputError(path + ": bad OFF header: expected a count, got '" + word + "'");
+    counts.push_back(v);
+  }
+  for (long long c : counts)
+    if (c < 0 || c > (1ll << 28))
+      throw InputError(path + ": bad OFF header: count " + std::to_string(c) + " is out of range [0, 2^28]");
+}
+
 }  // namespace
 
 void check_finite(const std::vector<glm::dvec3>& points, const std::string& what) {
@@ -115,6 +155,7 @@ TriMesh read_mesh(const std::string& path) {
     std::vector<Point> points;
     std::vector<std::vector<std::size_t>> polygons;
     if (ext == "ply") check_ply_header(path);
+    if (ext == "off") check_off_header(path);
     bool ok = false;
     {
       // CGAL prints its own parse warnings to std::cerr; keep them, the error below names the file.

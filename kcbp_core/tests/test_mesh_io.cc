@@ -70,6 +70,23 @@ TEST(MeshIo, ErrorsNameTheFileAndTheProblem) {
   EXPECT_NE(error_of(range.path).find("range.off"), std::string::npos);
 }
 
+// OFF headers are checked before CGAL reads them (CGAL's reader overflows on huge counts).
+TEST(MeshIo, OffHeadersAreCheckedFirst) {
+  test::TempFile commented("c.off", "# a comment\nOFF # more\n# counts next\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
+  EXPECT_EQ(read_mesh(commented.path).triangles.size(), 1u);
+  test::TempFile binary("b.off", std::string("OFF BINARY\n") + std::string(12, '\xff'));
+  EXPECT_NE(error_of(binary.path).find("binary OFF files are not supported"), std::string::npos) << error_of(binary.path);
+  test::TempFile huge("h.off", "OFF\n4000000000 1 0\n");
+  EXPECT_NE(error_of(huge.path).find("count 4000000000 is out of range"), std::string::npos) << error_of(huge.path);
+  test::TempFile negative("n.off", "OFF\n-4 1 0\n");
+  EXPECT_NE(error_of(negative.path).find("out of range"), std::string::npos) << error_of(negative.path);
+  test::TempFile garbage("g.off", "OFF\nfour 1 0\n");
+  EXPECT_NE(error_of(garbage.path).find("expected a count, got 'four'"), std::string::npos) << error_of(garbage.path);
+  test::TempFile other("o.off", "PLY\n4 1 0\n");
+  EXPECT_NE(error_of(other.path).find("not an OFF file"), std::string::npos) << error_of(other.path);
+  EXPECT_NE(error_of(other.path).find(other.path), std::string::npos);  // names the file
+}
+
 TEST(MeshIo, WritesObjThatReadsBack) {
   test::TempFile out("w.obj", "");
   write_obj(out.path, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
