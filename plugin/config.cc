@@ -86,6 +86,11 @@ std::string InstanceConfig::BuildKey() const {
          std::to_string(leaf) + "/" + backend + "/" + gl + "/" + quality;
 }
 
+std::string InstanceConfig::FullKey() const {
+  return name + "|" + BuildKey() + "|" + std::to_string(maxcontact) + "|" + std::to_string(vis_depth) + "|" +
+         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "");
+}
+
 bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error) {
   *config = InstanceConfig();
   config->name = InstanceName(m, instance);

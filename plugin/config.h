@@ -42,6 +42,9 @@ struct InstanceConfig {
 
   // The build settings only: two geoms whose build keys are equal share one BVH per mesh.
   std::string BuildKey() const;
+  // Every setting, for the build cache's content key: a model is only handed a cached build
+  // whose configs equal its own in every field (the pair settings live in the build too).
+  std::string FullKey() const;
 };
 
 // Reads and checks every key of `instance`. On a bad value returns false and writes

@@ -120,8 +120,7 @@ bool MakePlan(const mjModel* m, int slot, Plan* plan, std::string* error) {
   for (int i = 0; i < nplugin; ++i) {
     const InstanceConfig& c = plan->configs[i];
     hash.Int(plan->is_kcbp[i]);
-    hash.Str(c.name + "|" + c.BuildKey() + "|" + std::to_string(c.maxcontact) + "|" +
-             std::to_string(c.vis_depth) + "|" + std::to_string(c.vis_geom) + "|" + (c.verbose ? "v" : ""));
+    hash.Str(c.FullKey());
   }
   std::vector<char> mesh_hashed(m->nmesh, 0);
   for (int g = 0; g < ngeom; ++g) {

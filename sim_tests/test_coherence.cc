@@ -2,6 +2,7 @@
 // bit-identical trajectories with it on and off, and with it on the thread pool changes nothing
 // either (each thread keeps its own caches).
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -47,8 +48,14 @@ TEST_P(EveryScene, OnAndOffGiveIdenticalTrajectories) {
   const int steps = file == "nut_bolt.xml" ? 150 : file == "gripper_mug.xml" ? 800 : 600;
   std::string error;
   ModelPtr on = Scene(file);
+  setenv("KCBP_VERBOSE", "1", 1);
+  testing::internal::CaptureStderr();
   ModelPtr off = LoadSceneWithConfig(file, "coherence", "false", &error);
+  const std::string log = testing::internal::GetCapturedStderr();
+  unsetenv("KCBP_VERBOSE");
   ASSERT_TRUE(on && off) << error;
+  // Its own build, so the second model really runs with its own setting (coherence off).
+  EXPECT_NE(log.find("kcbp.collision: built"), std::string::npos) << log;
   DataPtr d_on(mj_makeData(on.get())), d_off(mj_makeData(off.get()));
   const Stepped a = Step(on.get(), d_on.get(), steps), b = Step(off.get(), d_off.get(), steps);
   EXPECT_TRUE(BitIdentical(a.qpos, b.qpos));

@@ -53,6 +53,30 @@ TEST_F(LifecycleTest, CompileAndManyDataShareOneBuild) {
   EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), 1) << log;
 }
 
+// The build holds the pair settings too, so a model that differs from a live one only in a
+// setting that no BVH depends on (convex, coherence, maxcontact) still gets its own (found: the
+// cache key once left out convex and coherence, and such a model ran with the other's settings).
+TEST_F(LifecycleTest, ModelsDifferingInAnySettingGetTheirOwnBuild) {
+  setenv("KCBP_VERBOSE", "1", 1);
+  testing::internal::CaptureStderr();
+  {
+    std::string error;
+    const std::string k = "<config key=\"k\" value=\"19\"/>";
+    // Each kept alive by an mjData (a build lives with its mjData, not its model).
+    std::vector<ModelPtr> models;
+    std::vector<DataPtr> datas;
+    for (const std::string extra : {"", "<config key=\"convex\" value=\"kcbp\"/>", "<config key=\"coherence\" value=\"false\"/>",
+                                     "<config key=\"maxcontact\" value=\"2\"/>", ""}) {  // the last equals the first: shares its build
+      models.emplace_back(LoadXmlString(TorusBallXml(k + extra), &error));
+      ASSERT_TRUE(models.back()) << error;
+      datas.emplace_back(mj_makeData(models.back().get()));
+    }
+  }
+  std::string log = testing::internal::GetCapturedStderr();
+  unsetenv("KCBP_VERBOSE");
+  EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), 4) << log;
+}
+
 TEST_F(LifecycleTest, BuildIsFreedOnceTheNextModelIsReleased) {
   std::string error;
   {
