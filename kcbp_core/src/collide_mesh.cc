@@ -408,7 +408,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       // Separation: pairs outside the list were farther than margin + skin when it was made
       // (the float slop is inside sep), so now farther than margin + skin - motion; the
       // candidates bound themselves. A separated pair near contact so keeps its certificate.
-      q.bound(o.margin + cache->skin - motion + 0.05);
+      q.bound(o.margin + cache->skin - motion);
       out.stats.from_candidate_cache = true;
       q.run_candidates(cache->candidates, cache->gaps, motion);
     } else {

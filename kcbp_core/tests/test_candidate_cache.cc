@@ -160,12 +160,13 @@ TEST(CandidateCache, SeparationFromTheListIsALowerBound) {
   }
 }
 
-// Two boxes face to face, closer than the skin: box gaps are exact along the faces' axis, so a
-// separation above the true gap would show at once.
+// Two boxes face to face, closer than the skin and farther (an empty list, where the skin alone
+// bounds the separation): box gaps are exact along the faces' axis, so a separation above the
+// true gap shows at once.
 TEST(CandidateCache, SeparationOfFacesWithinTheSkin) {
   const auto a = build_mesh_bvh(test::box({0.5, 0.5, 0.5}, 4), {});
   const auto b = build_mesh_bvh(test::box({0.5, 0.5, 0.5}, 4), {});
-  for (double gap : {5e-4, 5e-5}) {
+  for (double gap : {5e-4, 5e-5, 0.01}) {  // the skin is 1e-3 of the boxes' diagonal: 1.7e-3
     CandidateCache cache;
     for (int i = 0; i < 5; ++i) {
       Pose pb;
