@@ -25,14 +25,20 @@ inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3&
 
 // The skin of a new list from the motion per query and the size of the smaller shape: a
 // thousandth of that size (a resting pair keeps its list for good), or three times the motion
-// per query (a moving pair makes a new list every few queries instead of every query), at most a
-// twentieth of the size (a larger skin lists too many candidates to pay).
-// Measured (kcbp_bench_scenes, step kcbp/hull at 1e-3 / 3e-4 / 1e-4): ball_torus 28 / 28 / 31,
-// bowl_stack 16 / 17 / 22, nut_bolt 142 / 133 / 134, peg_in_hole 1.6 / 1.4 / 1.6.
+// per query (a moving pair makes a new list every few queries instead of every query); 0, no
+// list at all, beyond kMaxSkin of the size: a pair that fast lists nearly everything it may meet,
+// and making and re-testing that list costs more than plain queries.
+// Measured (kcbp_bench_scenes, step kcbp/hull at kMinSkin 1e-3 / 3e-4 / 1e-4): ball_torus 28 / 28
+// / 31, bowl_stack 16 / 17 / 22, nut_bolt 142 / 133 / 134, peg_in_hole 1.6 / 1.4 / 1.6.
 constexpr double kMinSkin = 1e-3;
+// kMaxSkin measured on the first 250 steps (falling into contact) at 0.05 / 0.01: peg_in_hole
+// 133 / 72 us a step (78 without lists), bowl_stack 508 / 440 (1166), ball_torus 156 / 152 (230);
+// the settled steps after them do not change.
+constexpr double kMaxSkin = 0.01;
 inline double skin_for(double size, double motion_per_query) {
   const double s = std::max(kMinSkin * size, 3 * motion_per_query);
-  return std::isfinite(s) ? std::min(s, 0.05 * size) : kMinSkin * size;
+  if (!std::isfinite(s)) return kMinSkin * size;
+  return s <= kMaxSkin * size ? s : 0.0;
 }
 
 // A list made with a skin this many times what the pair's motion now asks for is remade: it

@@ -397,13 +397,15 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
   if (cache && !o.boolean_only) {
-    const bool same = cache->valid && cache->a == &a && cache->b == &b && cache->margin == o.margin;
+    const bool this_pair = cache->a == &a && cache->b == &b && cache->margin == o.margin;
+    const bool same = this_pair && cache->valid;
     const BvhNode& root_b = b.nodes[0];  // |x| <= |c| + r over B's points
     const double reach = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);
     const double motion = same ? detail::motion_bound(reach, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
-    const double step = same ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
+    const double step =
+        this_pair && cache->tracked ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
     const double skin = detail::skin_for(std::min(a.length_scale, b.length_scale), step);
-    cache->last_rotation = f.rotation, cache->last_translation = f.translation;
+    cache->last_rotation = f.rotation, cache->last_translation = f.translation, cache->tracked = true;
     if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
       // Separation: pairs outside the list were farther than margin + skin when it was made
       // (the float slop is inside sep), so now farther than margin + skin - motion; the
@@ -416,11 +418,13 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
       cache->rotation = f.rotation, cache->translation = f.translation;
       cache->skin = skin;
-      q.node_sep = sep + cache->skin;
-      q.record = &cache->candidates;
-      q.record_gaps = &cache->gaps;
-      q.run();
-      cache->valid = cache->candidates.size() <= detail::kMaxCachedCandidates;
+      if (skin > 0) {
+        q.node_sep = sep + cache->skin;
+        q.record = &cache->candidates;
+        q.record_gaps = &cache->gaps;
+      }
+      q.run();  // skin 0 (moving fast): the plain query, and no list
+      cache->valid = skin > 0 && cache->candidates.size() <= detail::kMaxCachedCandidates;
       if (!cache->valid) cache->candidates.clear(), cache->gaps.clear();
     }
   } else {

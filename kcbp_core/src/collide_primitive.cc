@@ -225,13 +225,15 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     return false;
   };
   if (cache && !o.boolean_only) {
-    const bool same = cache->valid && cache->a == &a && cache->b == nullptr && cache->margin == o.margin &&
-                      cache->primitive.type == prim.type && cache->primitive.size == prim.size;
+    const bool this_pair = cache->a == &a && cache->b == nullptr && cache->margin == o.margin &&
+                           cache->primitive.type == prim.type && cache->primitive.size == prim.size;
+    const bool same = this_pair && cache->valid;
     const double reach = radius;
     const double motion = same ? detail::motion_bound(reach, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
-    const double step = same ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
+    const double step =
+        this_pair && cache->tracked ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
     const double skin = detail::skin_for(std::min(a.length_scale, 2 * radius), step);
-    cache->last_rotation = f.rotation, cache->last_translation = f.translation;
+    cache->last_rotation = f.rotation, cache->last_translation = f.translation, cache->tracked = true;
     if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
       out.stats.from_candidate_cache = true;
       for (const auto& entry : cache->candidates)
@@ -241,8 +243,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       cache->a = &a, cache->b = nullptr, cache->margin = o.margin, cache->primitive = prim;
       cache->rotation = f.rotation, cache->translation = f.translation;
       cache->skin = skin;
-      traverse(skin, &cache->candidates);
-      cache->valid = cache->candidates.size() <= detail::kMaxCachedCandidates;
+      traverse(skin, skin > 0 ? &cache->candidates : nullptr);  // skin 0 (moving fast): plain, no list
+      cache->valid = skin > 0 && cache->candidates.size() <= detail::kMaxCachedCandidates;
       if (!cache->valid) cache->candidates.clear();
     }
   } else if (traverse(0.0, nullptr)) {

@@ -139,7 +139,8 @@ struct CandidateCache {
   double margin = -1, skin = 0;
   std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
   std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed
-  bool valid = false;
+  bool valid = false;    // the list above holds for a, b, margin (and primitive) at rotation, translation
+  bool tracked = false;  // last_* hold the previous query's pose of this pair (for its motion per query)
   void clear() { valid = false, candidates.clear(), gaps.clear(); }
 };
 
