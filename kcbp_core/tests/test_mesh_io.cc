@@ -70,7 +70,7 @@ TEST(MeshIo, ErrorsNameTheFileAndTheProblem) {
   EXPECT_NE(error_of(range.path).find("range.off"), std::string::npos);
 }
 
-// OFF headers are checked before CGAL reads them (CGAL's reader overflows on huge counts).
+// OFF files are read and checked by kcbp (CGAL's reader overflows on huge counts and indices).
 TEST(MeshIo, OffHeadersAreCheckedFirst) {
   test::TempFile commented("c.off", "# a comment\nOFF # more\n# counts next\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(commented.path).triangles.size(), 1u);
@@ -81,7 +81,15 @@ TEST(MeshIo, OffHeadersAreCheckedFirst) {
   test::TempFile negative("n.off", "OFF\n-4 1 0\n");
   EXPECT_NE(error_of(negative.path).find("out of range"), std::string::npos) << error_of(negative.path);
   test::TempFile garbage("g.off", "OFF\nfour 1 0\n");
-  EXPECT_NE(error_of(garbage.path).find("expected a count, got 'four'"), std::string::npos) << error_of(garbage.path);
+  EXPECT_NE(error_of(garbage.path).find("expected an integer count, got 'four'"), std::string::npos) << error_of(garbage.path);
+  // Face indices are checked as integers below the vertex count (CGAL cast huge ones to size_t).
+  test::TempFile index("i.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 66666666666666666666\n");
+  EXPECT_NE(error_of(index.path).find("expected an integer vertex index of face 0, got '66666666666666666666'"), std::string::npos)
+      << error_of(index.path);
+  test::TempFile past("p.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 4\n");
+  EXPECT_NE(error_of(past.path).find("vertex index of face 0 4 is out of range [0, 3]"), std::string::npos) << error_of(past.path);
+  test::TempFile short_file("s.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n");
+  EXPECT_NE(error_of(short_file.path).find("has fewer lines"), std::string::npos) << error_of(short_file.path);
   test::TempFile other("o.off", "PLY\n4 1 0\n");
   EXPECT_NE(error_of(other.path).find("not an OFF file"), std::string::npos) << error_of(other.path);
   EXPECT_NE(error_of(other.path).find(other.path), std::string::npos);  // names the file
