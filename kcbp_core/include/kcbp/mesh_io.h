@@ -1,5 +1,7 @@
-// Reading meshes and point sets: OBJ, STL (binary and ASCII), PLY and OFF through CGAL's I/O,
-// and plain XYZ point files (one "x y z" per line). No hand-written mesh parser.
+// Reading meshes and point sets: OBJ, STL (binary and ASCII) and PLY through CGAL's I/O (PLY
+// headers checked first), ASCII OFF by kcbp itself (CGAL 5.5's OFF reader trusts counts and
+// indices: undefined behaviour on hostile files, found by fuzzing), and plain XYZ point files
+// (one "x y z" per line).
 #pragma once
 #include <array>
 #include <cstdint>
