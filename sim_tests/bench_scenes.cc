@@ -116,7 +116,6 @@ int main(int argc, char** argv) {
     Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5));
     Timing dec;
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
-    EvictKcbpBuildCache();
     const double cold_kcbp = ColdCompileMs(path, Variant::kKcbp), cold_hull = ColdCompileMs(path, Variant::kHull);
     auto row = [&](const char* name, const Timing& t) {
       if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d\n", s.file, name, t.compile_ms, t.step_us, t.ncon);

@@ -1,5 +1,7 @@
 #include "fixture.h"
 
+#include <cstring>
+
 #include <mutex>
 
 namespace kcbp::sim {
@@ -50,6 +52,10 @@ int BodyId(const mjModel* m, const char* body) { return mj_name2id(m, mjOBJ_BODY
 int GeomId(const mjModel* m, const char* geom) { return mj_name2id(m, mjOBJ_GEOM, geom); }
 const mjtNum* BodyPos(const mjModel* m, const mjData* d, const char* body) {
   return d->xpos + 3 * BodyId(m, body);
+}
+
+bool BitIdentical(const std::vector<mjtNum>& a, const std::vector<mjtNum>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(mjtNum)) == 0;
 }
 
 }  // namespace kcbp::sim

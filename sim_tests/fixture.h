@@ -21,6 +21,9 @@ class MujocoTest : public ::testing::Test {
   static void Run(const mjModel* m, mjData* d, double seconds);
 };
 
+// Two recorded trajectories (or any mjtNum arrays) equal bit for bit.
+bool BitIdentical(const std::vector<mjtNum>& a, const std::vector<mjtNum>& b);
+
 // Position of a body's frame.
 const mjtNum* BodyPos(const mjModel* m, const mjData* d, const char* body);
 int BodyId(const mjModel* m, const char* body);

@@ -35,10 +35,6 @@ Stepped Step(const mjModel* m, mjData* d, int steps) {
   return r;
 }
 
-bool BitIdentical(const std::vector<mjtNum>& a, const std::vector<mjtNum>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(mjtNum)) == 0;
-}
-
 class EveryScene : public CoherenceTest, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(EveryScene, OnAndOffGiveIdenticalTrajectories) {

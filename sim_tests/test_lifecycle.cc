@@ -30,10 +30,6 @@ std::vector<mjtNum> Trajectory(const mjModel* m, mjData* d, int steps) {
   return out;
 }
 
-bool BitIdentical(const std::vector<mjtNum>& a, const std::vector<mjtNum>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(mjtNum)) == 0;
-}
-
 // Each test uses its own k so that no build cached by an earlier test is found.
 std::string UniqueK(int k) { return "<config key=\"k\" value=\"" + std::to_string(k) + "\"/>"; }
 

@@ -9,6 +9,8 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
+#include "kcbp/collide.h"
+
 namespace kcbp::detail {
 
 // How far B's points have moved relative to A from one relative pose to another: for every x
@@ -46,5 +48,32 @@ inline double skin_for(double size, double motion_per_query) {
 constexpr double kOversizedSkin = 4.0;
 
 constexpr size_t kMaxCachedCandidates = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
+
+// A query's use of its cache at relative pose (r, t): the list, when it still holds for this
+// pair (`this_pair`: the caller's identity check) and the pose has moved less than its skin; else
+// the cache is emptied and readied for a new list at this pose, with the skin its motion per
+// query asks for (0: make none). reach bounds |x| over the moving shape's points; size is the
+// smaller shape's.
+struct CacheUse {
+  bool from_list = false;
+  double motion = 0;  // since the list was made (from_list only)
+};
+inline CacheUse use_cache(CandidateCache& cache, bool this_pair, double reach, double size, const glm::dmat3& r, const glm::dvec3& t) {
+  const bool same = this_pair && cache.valid;
+  const double motion = same ? motion_bound(reach, cache.rotation, cache.translation, r, t) : 0.0;
+  const double step = this_pair && cache.tracked ? motion_bound(reach, cache.last_rotation, cache.last_translation, r, t) : 0.0;
+  const double skin = skin_for(size, step);
+  cache.last_rotation = r, cache.last_translation = t, cache.tracked = true;
+  if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion};
+  cache.clear();
+  cache.rotation = r, cache.translation = t, cache.skin = skin;
+  return {false, 0.0};
+}
+
+// After a query made the cache's list (with cache.skin > 0), or made none (skin 0).
+inline void list_made(CandidateCache& cache) {
+  cache.valid = cache.skin > 0 && cache.candidates.size() <= kMaxCachedCandidates;
+  if (!cache.valid) cache.clear();
+}
 
 }  // namespace kcbp::detail

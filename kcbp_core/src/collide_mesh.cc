@@ -165,7 +165,7 @@ struct Query {
       k.id = b.leaf_triangles[nb.first + j];
       const auto& tv = b.triangles[k.id];
       k.t = {{b_in_a.get(b, f, tv[0]), b_in_a.get(b, f, tv[1]), b_in_a.get(b, f, tv[2])}};
-      k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]), k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]);
+      k.lo = box_low(k.t), k.hi = box_high(k.t);
       if (!box_apart(k.lo, k.hi, ca - ea, ca + ea)) ++nkb;
       else if (track) bound(box_gap(k.lo, k.hi, ca - ea, ca + ea) + s);  // ea holds s
     }
@@ -185,7 +185,7 @@ struct Query {
         if (apart && track) bound(g + s);  // eb holds s
       }
       if (apart) continue;
-      k.lo = glm::min(glm::min(k.t.v[0], k.t.v[1]), k.t.v[2]) - s, k.hi = glm::max(glm::max(k.t.v[0], k.t.v[1]), k.t.v[2]) + s;
+      k.lo = box_low(k.t) - s, k.hi = box_high(k.t) + s;
       ++nka;
     }
     for (int i = 0; i < nka; ++i) {
@@ -236,6 +236,10 @@ struct Query {
     return false;
   }
 
+  // A triangle's axis-aligned box.
+  static glm::dvec3 box_low(const Tri& t) { return glm::min(glm::min(t.v[0], t.v[1]), t.v[2]); }
+  static glm::dvec3 box_high(const Tri& t) { return glm::max(glm::max(t.v[0], t.v[1]), t.v[2]); }
+
   // Largest gap between two boxes along the axes (positive when apart).
   static double box_gap(const glm::dvec3& lo0, const glm::dvec3& hi0, const glm::dvec3& lo1, const glm::dvec3& hi1) {
     const glm::dvec3 g = glm::max(lo0 - hi1, lo1 - hi0);
@@ -250,8 +254,8 @@ struct Query {
   double triangle_gap(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) const {
     const double planes = plane_gap(ta_id, ta, tb_id, tb);
     if (planes == INFINITY) return INFINITY;
-    const glm::dvec3 lo_a = glm::min(glm::min(ta.v[0], ta.v[1]), ta.v[2]), hi_a = glm::max(glm::max(ta.v[0], ta.v[1]), ta.v[2]);
-    const glm::dvec3 lo_b = glm::min(glm::min(tb.v[0], tb.v[1]), tb.v[2]), hi_b = glm::max(glm::max(tb.v[0], tb.v[1]), tb.v[2]);
+    const glm::dvec3 lo_a = box_low(ta), hi_a = box_high(ta);
+    const glm::dvec3 lo_b = box_low(tb), hi_b = box_high(tb);
     const double g = std::max(planes, box_gap(lo_a, hi_a, lo_b, hi_b));
     if (g >= gap) return g;  // cannot lower the bound
     glm::dvec3 pa, pb;
@@ -306,8 +310,8 @@ struct Query {
       const Tri ta = detail::triangle(a, ta_id);
       const auto& iv = b.triangles[tb_id];
       const Tri tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
-      const glm::dvec3 lo_a = glm::min(glm::min(ta.v[0], ta.v[1]), ta.v[2]) - sep, hi_a = glm::max(glm::max(ta.v[0], ta.v[1]), ta.v[2]) + sep;
-      const glm::dvec3 lo_b = glm::min(glm::min(tb.v[0], tb.v[1]), tb.v[2]), hi_b = glm::max(glm::max(tb.v[0], tb.v[1]), tb.v[2]);
+      const glm::dvec3 lo_a = box_low(ta) - sep, hi_a = box_high(ta) + sep;
+      const glm::dvec3 lo_b = box_low(tb), hi_b = box_high(tb);
       if (box_apart(lo_b, hi_b, lo_a, hi_a)) {
         if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + sep);  // A's box holds sep
         continue;
@@ -397,35 +401,27 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
   if (cache && !o.boolean_only) {
-    const bool this_pair = cache->a == &a && cache->b == &b && cache->margin == o.margin;
-    const bool same = this_pair && cache->valid;
     const BvhNode& root_b = b.nodes[0];  // |x| <= |c| + r over B's points
-    const double reach = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);
-    const double motion = same ? detail::motion_bound(reach, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
-    const double step =
-        this_pair && cache->tracked ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
-    const double skin = detail::skin_for(std::min(a.length_scale, b.length_scale), step);
-    cache->last_rotation = f.rotation, cache->last_translation = f.translation, cache->tracked = true;
-    if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
+    const detail::CacheUse use =
+        detail::use_cache(*cache, cache->a == &a && cache->b == &b && cache->margin == o.margin,
+                          glm::length(glm::dvec3(root_b.center)) + double(root_b.radius), std::min(a.length_scale, b.length_scale),
+                          f.rotation, f.translation);
+    if (use.from_list) {
       // Separation: pairs outside the list were farther than margin + skin when it was made
       // (the float slop is inside sep), so now farther than margin + skin - motion; the
       // candidates bound themselves. A separated pair near contact so keeps its certificate.
-      q.bound(o.margin + cache->skin - motion);
+      q.bound(o.margin + cache->skin - use.motion);
       out.stats.from_candidate_cache = true;
-      q.run_candidates(cache->candidates, cache->gaps, motion);
+      q.run_candidates(cache->candidates, cache->gaps, use.motion);
     } else {
-      cache->clear();
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
-      cache->rotation = f.rotation, cache->translation = f.translation;
-      cache->skin = skin;
-      if (skin > 0) {
+      if (cache->skin > 0) {
         q.node_sep = sep + cache->skin;
         q.record = &cache->candidates;
         q.record_gaps = &cache->gaps;
       }
       q.run();  // skin 0 (moving fast): the plain query, and no list
-      cache->valid = skin > 0 && cache->candidates.size() <= detail::kMaxCachedCandidates;
-      if (!cache->valid) cache->candidates.clear(), cache->gaps.clear();
+      detail::list_made(*cache);
     }
   } else {
     q.run();

@@ -125,6 +125,12 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     if (glm::dot(d, d) > rr * rr) return false;
     return o.node_test == NodeTest::kSphere || !cull.separates(n, a.node_offsets(i), slab_sep);
   };
+  // A triangle touching or inside the primitive; true when a boolean query may stop.
+  auto touches = [&](uint32_t tid) {
+    out.intersect = true;
+    if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
+    return o.boolean_only;
+  };
   // A leaf's triangles; true when a boolean query may stop.
   auto leaf = [&](const BvhNode& n) {
     for (uint32_t j = n.first; j < n.first + n.count; ++j) {
@@ -141,11 +147,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
         const dvec3 c = closest_on_triangle(center, ta), v = center - c;
         const double len = glm::length(v), dist = len - radius;
         if (dist > o.margin) continue;
-        if (dist <= 0) {
-          out.intersect = true;
-          if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
-          if (o.boolean_only) return true;
-        }
+        if (dist <= 0 && touches(tid)) return true;
         Contact ct;
         ct.normal = len > 0 ? v / len : nt_a;  // centre on the triangle: out of A's face; len > 0 guards
         ct.pos = c + ct.normal * (0.5 * dist);
@@ -164,11 +166,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       dvec3 x;
       const double dist = min_sdf_on_triangle(prim, tp, x);
       if (dist > o.margin) continue;
-      if (dist <= 0) {
-        out.intersect = true;
-        if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
-        if (o.boolean_only) return true;
-      }
+      if (dist <= 0 && touches(tid)) return true;
       dvec3 g;
       primitive_sdf(prim, x, &g);
       Contact ct;
@@ -225,27 +223,18 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     return false;
   };
   if (cache && !o.boolean_only) {
-    const bool this_pair = cache->a == &a && cache->b == nullptr && cache->margin == o.margin &&
-                           cache->primitive.type == prim.type && cache->primitive.size == prim.size;
-    const bool same = this_pair && cache->valid;
-    const double reach = radius;
-    const double motion = same ? detail::motion_bound(reach, cache->rotation, cache->translation, f.rotation, f.translation) : 0.0;
-    const double step =
-        this_pair && cache->tracked ? detail::motion_bound(reach, cache->last_rotation, cache->last_translation, f.rotation, f.translation) : 0.0;
-    const double skin = detail::skin_for(std::min(a.length_scale, 2 * radius), step);
-    cache->last_rotation = f.rotation, cache->last_translation = f.translation, cache->tracked = true;
-    if (same && motion <= cache->skin && cache->skin <= detail::kOversizedSkin * skin) {
+    const detail::CacheUse use = detail::use_cache(*cache,
+                                                   cache->a == &a && cache->b == nullptr && cache->margin == o.margin &&
+                                                       cache->primitive.type == prim.type && cache->primitive.size == prim.size,
+                                                   radius, std::min(a.length_scale, 2 * radius), f.rotation, f.translation);
+    if (use.from_list) {
       out.stats.from_candidate_cache = true;
       for (const auto& entry : cache->candidates)
         if (node_passes(entry.first, sep, cull_sep)) leaf(a.nodes[entry.first]);
     } else {
-      cache->clear();
       cache->a = &a, cache->b = nullptr, cache->margin = o.margin, cache->primitive = prim;
-      cache->rotation = f.rotation, cache->translation = f.translation;
-      cache->skin = skin;
-      traverse(skin, skin > 0 ? &cache->candidates : nullptr);  // skin 0 (moving fast): plain, no list
-      cache->valid = skin > 0 && cache->candidates.size() <= detail::kMaxCachedCandidates;
-      if (!cache->valid) cache->candidates.clear();
+      traverse(cache->skin, cache->skin > 0 ? &cache->candidates : nullptr);  // skin 0 (moving fast): plain, no list
+      detail::list_made(*cache);
     }
   } else if (traverse(0.0, nullptr)) {
     return 0;

@@ -74,25 +74,23 @@ TEST(MeshIo, ErrorsNameTheFileAndTheProblem) {
 TEST(MeshIo, OffHeadersAreCheckedFirst) {
   test::TempFile commented("c.off", "# a comment\nOFF # more\n# counts next\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(commented.path).triangles.size(), 1u);
-  test::TempFile binary("b.off", std::string("OFF BINARY\n") + std::string(12, '\xff'));
-  EXPECT_NE(error_of(binary.path).find("binary OFF files are not supported"), std::string::npos) << error_of(binary.path);
-  test::TempFile huge("h.off", "OFF\n4000000000 1 0\n");
-  EXPECT_NE(error_of(huge.path).find("count 4000000000 is out of range"), std::string::npos) << error_of(huge.path);
-  test::TempFile negative("n.off", "OFF\n-4 1 0\n");
-  EXPECT_NE(error_of(negative.path).find("out of range"), std::string::npos) << error_of(negative.path);
-  test::TempFile garbage("g.off", "OFF\nfour 1 0\n");
-  EXPECT_NE(error_of(garbage.path).find("expected an integer count, got 'four'"), std::string::npos) << error_of(garbage.path);
+  // Each bad file's error names the file and says what is wrong.
+  auto expect_error = [](const std::string& contents, const std::string& says) {
+    test::TempFile file("bad.off", contents);
+    const std::string error = error_of(file.path);
+    EXPECT_NE(error.find(says), std::string::npos) << error;
+    EXPECT_NE(error.find(file.path), std::string::npos) << error;
+  };
+  expect_error(std::string("OFF BINARY\n") + std::string(12, '\xff'), "binary OFF files are not supported");
+  expect_error("OFF\n4000000000 1 0\n", "count 4000000000 is out of range");
+  expect_error("OFF\n-4 1 0\n", "out of range");
+  expect_error("OFF\nfour 1 0\n", "expected an integer count, got 'four'");
   // Face indices are checked as integers below the vertex count (CGAL cast huge ones to size_t).
-  test::TempFile index("i.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 66666666666666666666\n");
-  EXPECT_NE(error_of(index.path).find("expected an integer vertex index of face 0, got '66666666666666666666'"), std::string::npos)
-      << error_of(index.path);
-  test::TempFile past("p.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 4\n");
-  EXPECT_NE(error_of(past.path).find("vertex index of face 0 4 is out of range [0, 3]"), std::string::npos) << error_of(past.path);
-  test::TempFile short_file("s.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n");
-  EXPECT_NE(error_of(short_file.path).find("has fewer lines"), std::string::npos) << error_of(short_file.path);
-  test::TempFile other("o.off", "PLY\n4 1 0\n");
-  EXPECT_NE(error_of(other.path).find("not an OFF file"), std::string::npos) << error_of(other.path);
-  EXPECT_NE(error_of(other.path).find(other.path), std::string::npos);  // names the file
+  expect_error("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 66666666666666666666\n",
+               "expected an integer vertex index of face 0, got '66666666666666666666'");
+  expect_error("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 4\n", "vertex index of face 0 4 is out of range [0, 3]");
+  expect_error("OFF\n4 1 0\n0 0 0\n1 0 0\n", "has fewer lines");
+  expect_error("PLY\n4 1 0\n", "not an OFF file");
 }
 
 TEST(MeshIo, WritesObjThatReadsBack) {
