@@ -48,47 +48,7 @@ class CoherenceCache {
     return {at * b.rotation, at * (b.translation - a.translation)};
   }
 
-  // True when the pair (key) was proven apart by more than `margin` plus the motion since.
-  bool StillApart(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b,
-                  const Relative& now, double margin) const {
-    auto it = entries_.find(key);
-    if (it == entries_.end()) return false;
-    const Entry& e = it->second;
-    if (!e.apart || !Same(e.a, a) || !Same(e.b, b)) return false;
-    // |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F |x| + |t1 - t0| for every point x of B.
-    double r2 = 0;
-    for (int c = 0; c < 3; ++c) {
-      const glm::dvec3 dc = now.rotation[c] - e.pose.rotation[c];
-      r2 += glm::dot(dc, dc);
-    }
-    const double motion = std::sqrt(r2) * e.reach_b + glm::length(now.translation - e.pose.translation);
-    return e.separation - motion > margin * (1 + 1e-12) + 1e-12 * e.separation;  // NaN poses: false
-  }
-
-  // The pair's candidate list for the query to use and update (b null for a primitive);
-  // emptied when the entry held other meshes.
-  CandidateCache* Candidates(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
-    return &EntryFor(key, a, b).leaves;
-  }
-
-  // Records the outcome of a query at `pose`: a certificate when it proved the pair apart.
-  void Record(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b,
-              const Relative& pose, double separation, double margin) {
-    Entry& e = EntryFor(key, a, b);
-    e.apart = separation > margin;
-    if (!e.apart) return;
-    const BvhNode& root = b->nodes[0];
-    e.pose = pose, e.separation = separation, e.reach_b = glm::length(glm::dvec3(root.center)) + double(root.radius);
-  }
-
-  static uint64_t Key(const void* model, int g1, int g2) {
-    return (reinterpret_cast<uintptr_t>(model) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(uint32_t(g1)) << 32 | uint32_t(g2));
-  }
-
- private:
-  static constexpr size_t kMaxEntries = 1 << 14;
-  static constexpr size_t kFirstSweep = 64;
-  size_t sweep_at_ = kFirstSweep;
+  // What the cache holds for one pair.
   struct Entry {
     std::weak_ptr<const MeshBvh> a, b;
     bool has_b = false;  // b is a mesh (not a primitive, whose b stays empty)
@@ -96,9 +56,12 @@ class CoherenceCache {
     Relative pose;
     double separation = 0;
     double reach_b = 0;  // bounds |x| over B's points (its root sphere about B's origin)
-    CandidateCache leaves;
+    CandidateCache candidates;
   };
-  Entry& EntryFor(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
+
+  // The pair's entry (one lookup per query), emptied when it held other meshes; b null for a
+  // primitive.
+  Entry& For(uint64_t key, const std::shared_ptr<const MeshBvh>& a, const std::shared_ptr<const MeshBvh>& b) {
     auto it = entries_.find(key);
     if (it != entries_.end() && Same(it->second.a, a) && Same(it->second.b, b)) return it->second;
     if (it == entries_.end()) {
@@ -110,6 +73,37 @@ class CoherenceCache {
     e.a = a, e.b = b, e.has_b = b != nullptr;
     return e;
   }
+
+  // True when the pair was proven apart by more than `margin` plus the motion since.
+  static bool StillApart(const Entry& e, const Relative& now, double margin) {
+    if (!e.apart) return false;
+    // |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F |x| + |t1 - t0| for every point x of B.
+    double r2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const glm::dvec3 dc = now.rotation[c] - e.pose.rotation[c];
+      r2 += glm::dot(dc, dc);
+    }
+    const double motion = std::sqrt(r2) * e.reach_b + glm::length(now.translation - e.pose.translation);
+    return e.separation - motion > margin * (1 + 1e-12) + 1e-12 * e.separation;  // NaN poses: false
+  }
+
+  // Records the outcome of a query of the pair at `pose` (b: its B mesh): a certificate when it
+  // proved the pair apart.
+  static void Record(Entry& e, const MeshBvh& b, const Relative& pose, double separation, double margin) {
+    e.apart = separation > margin;
+    if (!e.apart) return;
+    const BvhNode& root = b.nodes[0];
+    e.pose = pose, e.separation = separation, e.reach_b = glm::length(glm::dvec3(root.center)) + double(root.radius);
+  }
+
+  static uint64_t Key(const void* model, int g1, int g2) {
+    return (reinterpret_cast<uintptr_t>(model) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(uint32_t(g1)) << 32 | uint32_t(g2));
+  }
+
+ private:
+  static constexpr size_t kMaxEntries = 1 << 14;
+  static constexpr size_t kFirstSweep = 64;
+  size_t sweep_at_ = kFirstSweep;
   // Drops the entries of freed models (their BVHs expired), whose candidate lists would
   // otherwise stay allocated; amortised O(1) per new entry (the next sweep waits for twice as
   // many entries as the live ones).

@@ -107,7 +107,7 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
     const uint64_t key = CoherenceCache::Key(m, g1, g2);
     if (!mesh1) {
       int n = collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result,
-                      config.coherence ? coherence.Candidates(key, build.geom_bvh[g2], nullptr) : nullptr);
+                      config.coherence ? &coherence.For(key, build.geom_bvh[g2], nullptr).candidates : nullptr);
       n = std::min({n, cap, static_cast<int>(result.contacts.size())});
       return WriteContacts(result, n, /*flip=*/true, con);
     }
@@ -117,9 +117,10 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
       const int n = std::min({collide(*bvh1, p1, *bvh2, p2, options, result), cap, static_cast<int>(result.contacts.size())});
       return WriteContacts(result, n, /*flip=*/false, con);
     }
-    if (coherence.StillApart(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, margin)) return 0;
-    int n = collide(*bvh1, p1, *bvh2, p2, options, result, coherence.Candidates(key, build.geom_bvh[g1], build.geom_bvh[g2]));
-    coherence.Record(key, build.geom_bvh[g1], build.geom_bvh[g2], rel, result.separation, margin);
+    CoherenceCache::Entry& entry = coherence.For(key, build.geom_bvh[g1], build.geom_bvh[g2]);
+    if (CoherenceCache::StillApart(entry, rel, margin)) return 0;
+    int n = collide(*bvh1, p1, *bvh2, p2, options, result, &entry.candidates);
+    CoherenceCache::Record(entry, *bvh2, rel, result.separation, margin);
     n = std::min({n, cap, static_cast<int>(result.contacts.size())});
     return WriteContacts(result, n, /*flip=*/false, con);
   } catch (...) {
