@@ -53,7 +53,14 @@ struct Marks {
   }
 };
 
+struct PickScratch {
+  std::vector<uint32_t> order, kept;
+  std::vector<double> x, y, z, d2;
+  std::vector<std::pair<uint32_t, glm::dvec3>> out;
+};
+
 struct Scratch {
+  PickScratch picking;
   Marks cut_a, cut_b;  // welded vertices of the cut triangles, per mesh
   Marks seen, votes;   // per patch and side: flood membership; a seed's "inside on every cut" vote
   Marks tri_a, tri_b;  // per triangle: the first pair that cuts it (patch building)
@@ -127,34 +134,56 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
 
 // Picks at most kRaysPerSide of the inside vertices: the deepest by the cheap estimate `key`
 // (larger is deeper), then the farthest from those picked.
-void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<double>& key) {
+void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<double>& key, PickScratch& s) {
   if (in.size() <= kRaysPerSide) return;
-  std::vector<uint32_t> order(in.size());
+  const uint32_t n = static_cast<uint32_t>(in.size());
+  std::vector<uint32_t>& order = s.order;
+  order.resize(n);
   std::iota(order.begin(), order.end(), 0u);
-  // A strict total order (index breaks ties), so the partial sort keeps exactly what a full sort would.
-  std::partial_sort(order.begin(), order.begin() + kRaysPerSide / 2, order.end(),
-                    [&](uint32_t i, uint32_t j) { return key[i] > key[j] || (key[i] == key[j] && i < j); });
-  std::vector<uint32_t> kept(order.begin(), order.begin() + kRaysPerSide / 2);
-  std::vector<double> d2(in.size(), INFINITY);
-  // Each pass updates the distances to the kept set and finds the farthest (the first of equals)
-  // in the same loop.
-  auto update = [&](uint32_t k) {
+  // A strict total order (index breaks ties): selecting the deepest half and then sorting it
+  // keeps exactly what a full sort would, in linear time (a partial sort's heap was 1% of nut_bolt).
+  auto deeper = [&](uint32_t i, uint32_t j) { return key[i] > key[j] || (key[i] == key[j] && i < j); };
+  constexpr size_t kDeepest = kRaysPerSide / 2;
+  std::nth_element(order.begin(), order.begin() + kDeepest, order.end(), deeper);
+  std::sort(order.begin(), order.begin() + kDeepest, deeper);
+  s.kept.assign(order.begin(), order.begin() + kDeepest);
+  std::vector<uint32_t>& kept = s.kept;
+  // Positions as structure of arrays, and each one's squared distance to the kept set, updated
+  // per kept point; then the farthest (the first of equals) joins (measured: these passes were
+  // 12% of nut_bolt's step with pairs of glm vectors and the search inside the update).
+  s.x.resize(n), s.y.resize(n), s.z.resize(n), s.d2.resize(n);
+  double *x = s.x.data(), *y = s.y.data(), *z = s.z.data(), *d2 = s.d2.data();
+  for (uint32_t i = 0; i < n; ++i) x[i] = in[i].second.x, y[i] = in[i].second.y, z[i] = in[i].second.z;
+  double kx[kDeepest], ky[kDeepest], kz[kDeepest];
+  for (size_t c = 0; c < kDeepest; ++c) kx[c] = x[kept[c]], ky[c] = y[kept[c]], kz[c] = z[kept[c]];
+  // The distance loops carry no index so that they vectorise; the farthest is found after each.
+  auto farthest = [&] {
     uint32_t best = 0;
-    for (uint32_t i = 0; i < in.size(); ++i) {
-      const glm::dvec3 d = in[i].second - in[k].second;
-      d2[i] = std::min(d2[i], glm::dot(d, d));
+    for (uint32_t i = 1; i < n; ++i)
       if (d2[i] > d2[best]) best = i;
-    }
     return best;
   };
-  uint32_t best = 0;
-  for (uint32_t k : kept) best = update(k);
+  for (uint32_t i = 0; i < n; ++i) d2[i] = INFINITY;
+  for (size_t c = 0; c < kDeepest; ++c) {
+    const double px = kx[c], py = ky[c], pz = kz[c];
+    for (uint32_t i = 0; i < n; ++i) {
+      const double dx = x[i] - px, dy = y[i] - py, dz = z[i] - pz;
+      d2[i] = std::min(d2[i], dx * dx + dy * dy + dz * dz);
+    }
+  }
+  uint32_t best = farthest();
   while (kept.size() < kRaysPerSide) {
     if (d2[best] == 0) break;
     kept.push_back(best);
-    best = update(best);
+    const double px = x[best], py = y[best], pz = z[best];
+    for (uint32_t i = 0; i < n; ++i) {
+      const double dx = x[i] - px, dy = y[i] - py, dz = z[i] - pz;
+      d2[i] = std::min(d2[i], dx * dx + dy * dy + dz * dz);
+    }
+    best = farthest();
   }
-  std::vector<std::pair<uint32_t, glm::dvec3>> out;
+  std::vector<std::pair<uint32_t, glm::dvec3>>& out = s.out;
+  out.clear();
   for (uint32_t k : kept) out.push_back(in[k]);
   in.swap(out);
 }
@@ -234,10 +263,10 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     size_t produced = 0;
     key.clear();
     for (const auto& v : in_b) key.push_back(cmax - glm::dot(n, v.second));
-    pick(in_b, key);
+    pick(in_b, key, sc.picking);
     key.clear();
     for (const auto& v : in_a) key.push_back(glm::dot(n, v.second) - cmin);
-    pick(in_a, key);
+    pick(in_a, key, sc.picking);
     for (const auto& v : in_b) {  // B's vertex inside A: exit A along +n
       int32_t hit = -1;
       const double t = ray_cast(a, v.second, n, reach + std::max(0.0, cmax - glm::dot(n, v.second)), &hit);

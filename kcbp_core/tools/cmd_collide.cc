@@ -19,7 +19,7 @@ namespace {
 
 const char* kUsage =
     "usage: kcbp collide MESH_A MESH_B --poses FILE [--margin M] [--max-contacts N] [-k K]\n"
-    "                    [--leaf L] [--equal-area] [--boolean] [--pairs] [--json]\n"
+    "                    [--leaf L] [--equal-area] [--boolean] [--pairs] [--trajectory] [--json]\n"
     "  MESH_A, MESH_B    .obj .stl .ply .off meshes\n"
     "  --poses FILE      one pose of B in A's frame per line: x y z qw qx qy qz\n"
     "  --margin M        also report contacts up to distance M (default 0)\n"
@@ -29,6 +29,8 @@ const char* kUsage =
     "  --equal-area      equal-area node normals instead of each mesh's own k-CBP normals\n"
     "  --boolean         stop at the first intersecting triangle pair (no contacts)\n"
     "  --pairs           also list the intersecting triangle index pairs\n"
+    "  --trajectory      the poses are consecutive steps of one motion: keep a candidate cache\n"
+    "                    across them (temporal coherence; the same answers, faster at rest)\n"
     "  --json            one JSON object per pose per line:\n"
     "                    {\"intersect\": b, \"contacts\": [{\"pos\": [..], \"normal\": [..], \"dist\": d}], \"pairs\": [[ta, tb]], \"time_us\": t}\n";
 
@@ -37,6 +39,7 @@ struct Request {
   MeshBvhOptions bvh;
   CollideOptions collide;
   bool json = false;
+  bool trajectory = false;
 };
 
 Request parse(int argc, char** argv) {
@@ -54,6 +57,7 @@ Request parse(int argc, char** argv) {
     else if (s == "--boolean") r.collide.boolean_only = true;
     else if (s == "--pairs") r.collide.want_pairs = true;
     else if (s == "--json") r.json = true;
+    else if (s == "--trajectory") r.trajectory = true;
     else if (!s.empty() && s[0] == '-') throw InputError("unknown option '" + s + "'");
     else files.push_back(s);
   }
@@ -86,12 +90,13 @@ int run_collide(int argc, char** argv) {
     }
     int errors = 0;
     CollideResult res;
+    CandidateCache cache;
     const Pose identity;
     for (size_t i = 0; i < poses.size(); ++i) {
       std::string error;
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        collide(*a, identity, *b, poses[i], r.collide, res);
+        collide(*a, identity, *b, poses[i], r.collide, res, r.trajectory ? &cache : nullptr);
       } catch (const InputError& e) {
         error = e.what(), ++errors;
         res = CollideResult{};
