@@ -299,7 +299,15 @@ struct Query {
 
   // The query again on a CandidateCache's triangle pairs (node_sep == sep): the same pairs that
   // run() would test exactly now, plus some it would cull, in its order. Each pair's boxes first.
-  void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, const std::vector<float>& gaps, double motion) {
+  // A pair tested and found apart gets its exact distance now, less the motion since the list
+  // was made, as its bound at the list's pose (B's points have moved at most that far, so the
+  // distance has changed by at most that), once per list: a near pair of a resting contact is
+  // then skipped while it stays apart, where its plane bound had it tested at every query
+  // (measured: 617 of ball_torus's 1035 tests a step were such pairs, 12k of nut_bolt's 23k).
+  void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, std::vector<float>& gaps,
+                      std::vector<uint8_t>& measured, double motion) {
+    if (measured.size() != list.size()) measured.assign(list.size(), 0);
+    const double rounding = 1e-12 * (a.length_scale + b.length_scale);  // of the closest points' distance
     for (size_t c = 0; c < list.size(); ++c) {
       const double apart = double(gaps[c]) - motion;  // a lower bound on the pair's distance now
       if (apart > sep) {
@@ -316,7 +324,16 @@ struct Query {
         if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + sep);  // A's box holds sep
         continue;
       }
+      const size_t intersecting = pairs.size();
       exact_pair(ta_id, ta, tb_id, tb);
+      if (pairs.size() != intersecting || measured[c] || a.triangle_normals[ta_id] == glm::dvec3(0.0) ||
+          b.triangle_normals[tb_id] == glm::dvec3(0.0))
+        continue;  // intersecting (nothing to bound), measured before, or zero area (listed with bound 0, tested as the plain query does)
+      measured[c] = 1;
+      glm::dvec3 pa, pb;
+      const double then = std::sqrt(closest_tri_tri(ta, tb, pa, pb)) - rounding - motion;
+      const float bound_then = std::nextafter(float(then), -INFINITY);  // rounded down: still a lower bound
+      if (bound_then > gaps[c]) gaps[c] = bound_then;
     }
   }
 
@@ -412,7 +429,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       // candidates bound themselves. A separated pair near contact so keeps its certificate.
       q.bound(o.margin + cache->skin - use.motion);
       out.stats.from_candidate_cache = true;
-      q.run_candidates(cache->candidates, cache->gaps, use.motion);
+      q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion);
     } else {
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
       if (cache->skin > 0) {

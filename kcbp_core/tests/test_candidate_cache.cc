@@ -11,6 +11,7 @@
 
 #include "kcbp/bvh.h"
 #include "kcbp/collide.h"
+#include "kcbp/triangle_tests.h"
 #include "shapes.h"
 
 namespace kcbp {
@@ -158,6 +159,50 @@ TEST(CandidateCache, SeparationFromTheListIsALowerBound) {
     }
     EXPECT_GT(proven_from_list, 100);
   }
+}
+
+// Queries from the list measure the pairs they find apart once (kcbp/collide.h: `measured`):
+// every raised gap is still a lower bound on that pair's distance at the pose the list was made
+// at (checked against the exact distance there), and the resting ball then needs fewer exact
+// tests per query than the first query from the list ran.
+TEST(CandidateCache, MeasuredGapsAreLowerBoundsAtTheListsPose) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) - 0.01;
+  CandidateCache cache;
+  CollideOptions o;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  int first_from_list = -1, last = -1, raised = 0;
+  for (int i = 0; i < 60; ++i) {
+    const Pose pb = rotated(1e-4 * g(rng), {1, 2, 3}, {1e-5 * g(rng), 1e-5 * g(rng), seat + 1e-5 * g(rng)});
+    CollideResult plain, cached;
+    collide(*torus, Pose{}, *ball, pb, o, plain);
+    collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
+    expect_same(plain, cached, i);
+    if (!cached.stats.from_candidate_cache) continue;
+    if (first_from_list < 0) first_from_list = cached.stats.triangle_tests;
+    last = cached.stats.triangle_tests;
+  }
+  ASSERT_GE(first_from_list, 0) << "no query ran from the list";
+  EXPECT_LT(last, first_from_list);  // measured pairs apart are skipped
+  ASSERT_EQ(cache.measured.size(), cache.candidates.size());
+  Pose listed;
+  listed.rotation = cache.rotation, listed.translation = cache.translation;
+  for (size_t c = 0; c < cache.candidates.size(); ++c) {
+    if (!cache.measured[c]) continue;
+    ++raised;
+    const auto [ta, tb] = cache.candidates[c];
+    Tri a_tri, b_tri;
+    for (int k = 0; k < 3; ++k) {
+      a_tri.v[k] = torus->vertices[torus->triangles[ta][k]];
+      b_tri.v[k] = listed.rotation * ball->vertices[ball->triangles[tb][k]] + listed.translation;
+    }
+    glm::dvec3 pa, pb;
+    const double truth = std::sqrt(closest_tri_tri(a_tri, b_tri, pa, pb));
+    EXPECT_LE(double(cache.gaps[c]), truth + 1e-12) << "candidate " << c;
+  }
+  EXPECT_GT(raised, 10);
 }
 
 // Two boxes face to face, closer than the skin and farther (an empty list, where the skin alone

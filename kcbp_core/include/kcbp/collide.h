@@ -139,9 +139,12 @@ struct CandidateCache {
   double margin = -1, skin = 0;
   std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
   std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed
+  // Mesh-mesh: per candidate, whether a query from the list has already raised its gap to the
+  // exact distance it found (less the motion since listing); each pair is measured once per list.
+  std::vector<uint8_t> measured;
   bool valid = false;    // the list above holds for a, b, margin (and primitive) at rotation, translation
   bool tracked = false;  // last_* hold the previous query's pose of this pair (for its motion per query)
-  void clear() { valid = false, candidates.clear(), gaps.clear(); }
+  void clear() { valid = false, candidates.clear(), gaps.clear(), measured.clear(); }
 };
 
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
