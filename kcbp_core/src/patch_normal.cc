@@ -86,15 +86,18 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
   // order): the faces that dominate the contact are tried before the cap cuts the list. Only
   // the head of that order is needed, so it is sorted a window at a time.
   std::vector<Weighted>& weighted = scratch.weighted;
-  weighted.clear();
-  weighted.reserve(2 * patch.size());
+  // Written by index into a vector sized once (push_back's growth path kept it out of line: 4%
+  // of a ring contact's query).
+  weighted.resize(2 * patch.size());
+  uint32_t count = 0;
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
     const double w = glm::length(p.q - p.p);
     const glm::dvec3 na = a.triangle_normals[p.ta], nb = -(f.rotation * b.triangle_normals[p.tb]);
-    if (na != glm::dvec3(0.0)) weighted.push_back({w, uint32_t(weighted.size()), na});
-    if (nb != glm::dvec3(0.0)) weighted.push_back({w, uint32_t(weighted.size()), nb});
+    if (na != glm::dvec3(0.0)) weighted[count] = {w, count, na}, ++count;
+    if (nb != glm::dvec3(0.0)) weighted[count] = {w, count, nb}, ++count;
   }
+  weighted.resize(count);
   auto longer = [](const Weighted& x, const Weighted& y) { return x.w > y.w || (x.w == y.w && x.order < y.order); };
   std::vector<glm::dvec3> candidates = {fallback};
   size_t sorted = 0;
