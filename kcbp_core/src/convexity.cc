@@ -29,22 +29,28 @@ std::vector<uint32_t> weld_by_position(const std::vector<glm::dvec3>& v) {
   return rep;
 }
 
+// The volume enclosed by the triangles, signed by their orientation (meaningful for a closed,
+// consistently oriented mesh).
+double signed_volume(const TriMesh& mesh) {
+  double volume = 0.0;
+  for (const auto& t : mesh.triangles)
+    volume += glm::dot(mesh.vertices[t[0]], glm::cross(mesh.vertices[t[1]], mesh.vertices[t[2]])) / 6.0;
+  return volume;
+}
+
 // Closed and consistently oriented (after welding by position): every directed edge once, and
-// its reverse once. *out_volume gets the enclosed volume (signed by orientation).
-bool closed_oriented(const TriMesh& mesh, double* out_volume) {
+// its reverse once.
+bool closed_oriented(const TriMesh& mesh) {
   const std::vector<uint32_t> weld = weld_by_position(mesh.vertices);
   const size_t nv = mesh.vertices.size();
-  double volume = 0.0;
   // Directed edges bucketed by their first vertex (counting, then each short list sorted):
   // linear where one sort of all 3T edges was most of this check (measured on a 5k-triangle bowl).
   std::vector<uint32_t> begin(nv + 1, 0);
-  for (const auto& t : mesh.triangles) {
+  for (const auto& t : mesh.triangles)
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = weld[t[e]], b = weld[t[(e + 1) % 3]];
       if (a != b) ++begin[a + 1];  // a degenerate triangle's collapsed edge joins nothing
     }
-    volume += glm::dot(mesh.vertices[t[0]], glm::cross(mesh.vertices[t[1]], mesh.vertices[t[2]])) / 6.0;
-  }
   for (size_t v = 0; v < nv; ++v) begin[v + 1] += begin[v];
   std::vector<uint32_t> to(begin[nv]), fill(begin.begin(), begin.end() - 1);
   for (const auto& t : mesh.triangles)
@@ -62,24 +68,28 @@ bool closed_oriented(const TriMesh& mesh, double* out_volume) {
       const uint32_t w = to[i];
       if (!std::binary_search(to.begin() + begin[w], to.begin() + begin[w + 1], static_cast<uint32_t>(v))) return false;
     }
-  *out_volume = volume;
   return true;
+}
+
+// Convex: the enclosed volume equals the hull's and the mesh is closed. The volumes are compared
+// first: a concave mesh (every mesh kcbp then builds a BVH for) is told apart without welding
+// its vertices (measured: the weld and edge checks were 10% of a bowl's load).
+bool volume_matches_and_closed(const TriMesh& mesh, double hull_volume, double relative_tolerance) {
+  if (!(std::fabs(std::fabs(signed_volume(mesh)) - hull_volume) <= relative_tolerance * hull_volume)) return false;
+  return closed_oriented(mesh);
 }
 
 }  // namespace
 
 bool is_convex_mesh(const TriMesh& mesh, double relative_tolerance) {
   if (mesh.triangles.size() < 4 || !spans_volume(mesh.vertices)) return false;
-  double volume = 0;
-  if (!closed_oriented(mesh, &volume)) return false;
   const double hull = exact_hull(mesh.vertices, mesh.name.c_str()).volume;  // > 0: spans_volume above
-  return std::fabs(std::fabs(volume) - hull) <= relative_tolerance * hull;
+  return volume_matches_and_closed(mesh, hull, relative_tolerance);
 }
 
 bool is_convex_mesh_with_hull_volume(const TriMesh& mesh, double hull_volume, double relative_tolerance) {
-  double volume = 0;
-  if (mesh.triangles.size() < 4 || !(hull_volume > 0) || !closed_oriented(mesh, &volume)) return false;
-  return std::fabs(std::fabs(volume) - hull_volume) <= relative_tolerance * hull_volume;
+  if (mesh.triangles.size() < 4 || !(hull_volume > 0)) return false;
+  return volume_matches_and_closed(mesh, hull_volume, relative_tolerance);
 }
 
 }  // namespace kcbp
