@@ -99,8 +99,8 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   CollideOptions options;
   options.margin = margin;
   options.max_contacts = cap;
-  // Per thread: scratch that keeps its capacity, and the coherence certificates
-  // (coherence_cache.h: a cached answer is exactly what the query would return).
+  // Per thread: scratch that keeps its capacity, and the coherence caches (coherence_cache.h: a
+  // cached answer is exactly what the query would return).
   thread_local CollideResult result;
   thread_local CoherenceCache coherence;
   try {
@@ -111,16 +111,8 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
       n = std::min({n, cap, static_cast<int>(result.contacts.size())});
       return WriteContacts(result, n, /*flip=*/true, con);
     }
-    const Pose p1 = PoseOfGeom(d, g1), p2 = PoseOfGeom(d, g2);
-    const CoherenceCache::Relative rel = CoherenceCache::RelativeOf(p1, p2);
-    if (!config.coherence) {
-      const int n = std::min({collide(*bvh1, p1, *bvh2, p2, options, result), cap, static_cast<int>(result.contacts.size())});
-      return WriteContacts(result, n, /*flip=*/false, con);
-    }
-    CoherenceCache::Entry& entry = coherence.For(key, build.geom_bvh[g1], build.geom_bvh[g2]);
-    if (CoherenceCache::StillApart(entry, rel, margin)) return 0;
-    int n = collide(*bvh1, p1, *bvh2, p2, options, result, &entry.candidates);
-    CoherenceCache::Record(entry, *bvh2, rel, result.separation, margin);
+    int n = collide(*bvh1, PoseOfGeom(d, g1), *bvh2, PoseOfGeom(d, g2), options, result,
+                    config.coherence ? &coherence.For(key, build.geom_bvh[g1], build.geom_bvh[g2]).candidates : nullptr);
     n = std::min({n, cap, static_cast<int>(result.contacts.size())});
     return WriteContacts(result, n, /*flip=*/false, con);
   } catch (...) {

@@ -398,6 +398,19 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   out.separation = 0.0;
   check_options(o);
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
+  const BvhNode& root_b = b.nodes[0];
+  const double reach_b = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);  // |x| <= |c| + r over B's points
+  if (cache && !o.boolean_only && cache->apart && cache->a == &a && cache->b == &b) {
+    // Apart by more than the margin plus the motion since the certificate: no contact (a NaN
+    // motion fails the comparison; relative_pose has refused NaN poses already).
+    const double motion = detail::motion_bound(reach_b, cache->apart_rotation, cache->apart_translation, f.rotation, f.translation);
+    const double left = cache->apart_separation - motion;
+    if (left > o.margin * (1 + 1e-12) + 1e-12 * cache->apart_separation) {
+      out.separation = left;
+      out.stats.from_candidate_cache = true;
+      return 0;
+    }
+  }
   // Scratch per thread (queries run concurrently, each on its own thread's): no heap traffic
   // once the vectors have grown.
   MeshQueryScratch& scratch = detail::thread_scratch<MeshQueryScratch>();
@@ -418,11 +431,9 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
   if (cache && !o.boolean_only) {
-    const BvhNode& root_b = b.nodes[0];  // |x| <= |c| + r over B's points
     const detail::CacheUse use =
-        detail::use_cache(*cache, cache->a == &a && cache->b == &b && cache->margin == o.margin,
-                          glm::length(glm::dvec3(root_b.center)) + double(root_b.radius), std::min(a.length_scale, b.length_scale),
-                          f.rotation, f.translation);
+        detail::use_cache(*cache, cache->a == &a && cache->b == &b && cache->margin == o.margin, reach_b,
+                          std::min(a.length_scale, b.length_scale), f.rotation, f.translation);
     if (use.from_list) {
       // Separation: pairs outside the list were farther than margin + skin when it was made
       // (the float slop is inside sep), so now farther than margin + skin - motion; the
@@ -464,6 +475,10 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out);
   // Less the double rounding of the triangle-level bounds.
   if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
+  if (cache && !o.boolean_only) {
+    cache->apart = out.separation > o.margin;  // a certificate from this query, or none
+    cache->apart_separation = out.separation, cache->apart_rotation = f.rotation, cache->apart_translation = f.translation;
+  }
   return static_cast<int>(out.contacts.size());
 }
 

@@ -223,6 +223,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     return false;
   };
   if (cache && !o.boolean_only) {
+    cache->apart = false;  // a certificate of a pair apart is for mesh pairs only
     const detail::CacheUse use = detail::use_cache(*cache,
                                                    cache->a == &a && cache->b == nullptr && cache->margin == o.margin &&
                                                        cache->primitive.type == prim.type && cache->primitive.size == prim.size,

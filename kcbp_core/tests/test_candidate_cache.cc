@@ -205,6 +205,42 @@ TEST(CandidateCache, MeasuredGapsAreLowerBoundsAtTheListsPose) {
   EXPECT_GT(raised, 10);
 }
 
+// A ball hovering 8 mm above the ring and drifting by about 10 um a query: the separation a
+// query proves answers the next ones with no test at all (the certificate of a pair apart) until
+// the drift uses it up, and every answer is the plain query's, with a separation below the truth.
+TEST(CandidateCache, ApartPairIsAnsweredFromItsCertificate) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) + 0.02;
+  CandidateCache cache;
+  CollideOptions o, wide;
+  wide.margin = 0.05;
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g;
+  glm::dvec3 t(0, 0, seat);
+  int answered = 0, queried = 0;
+  for (int i = 0; i < 300; ++i) {
+    t += 1e-5 * glm::dvec3(g(rng), g(rng), g(rng));
+    const Pose pb = rotated(1e-5 * i, {1, 2, 3}, t);
+    CollideResult plain, cached, truth;
+    collide(*torus, Pose{}, *ball, pb, o, plain);
+    collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
+    collide(*torus, Pose{}, *ball, pb, wide, truth);
+    expect_same(plain, cached, i);
+    ASSERT_FALSE(truth.contacts.empty());
+    EXPECT_GT(cached.separation, 0.0) << "step " << i;
+    EXPECT_LE(cached.separation, truth.contacts[0].dist) << "step " << i;
+    const bool certificate = cached.stats.from_candidate_cache && cached.stats.node_tests == 0 && cached.stats.triangle_tests == 0;
+    answered += certificate, queried += !certificate;
+  }
+  EXPECT_GT(answered, 200);  // measured: 267 of 300
+  EXPECT_GT(queried, 5);     // the drift used certificates up: they were re-proven (33)
+  // A margin beyond the separation: the certificate does not answer, the query finds the contacts.
+  CollideResult near;
+  collide(*torus, Pose{}, *ball, rotated(1e-5 * 300, {1, 2, 3}, t), wide, near, &cache);
+  EXPECT_FALSE(near.contacts.empty());
+}
+
 // Two boxes face to face, closer than the skin and farther (an empty list, where the skin alone
 // bounds the separation): box gaps are exact along the faces' axis, so a separation above the
 // true gap shows at once.

@@ -4,15 +4,17 @@
     p = kcbp.build(points, k=26)             # Polytope: normals, offsets, vertices, faces, tightness
     mesh = kcbp.Mesh(vertices, faces, k=26)  # the BVH of k-CBPs
     c = kcbp.collide(mesh, pose_a, mesh, pose_b, margin=0.0, max_contacts=4)
+    cache = kcbp.Cache()                     # one per pair along a trajectory: same answers, faster
+    c = kcbp.collide(mesh, pose_a, mesh, pose_b, cache=cache)
     kcbp.load_plugin()                       # registers kcbp.collision with mujoco, once
 
 Arrays: points/vertices (N, 3) float64 (other float dtypes convert), faces (T, 3) integers. A wrong
 shape raises TypeError, a bad value (NaN, an index out of range, a bad option) ValueError.
 """
-from ._ext import (Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area, build_kdop,
+from ._ext import (Cache, Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area, build_kdop,
                    exact_hull, read_mesh)
 from .collide import collide, pose
 from .plugin import PluginNotBuiltError, load_plugin, plugin_path
 
-__all__ = ["Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
+__all__ = ["Cache", "Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
            "exact_hull", "read_mesh", "collide", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError"]

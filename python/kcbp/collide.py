@@ -40,16 +40,21 @@ def pose(p):
                     f"got {type(p).__name__}")
 
 
-def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False):
+def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False, cache=None):
     """Contacts between kcbp.Mesh `mesh_a` and `b` (a kcbp.Mesh or kcbp.Primitive) at the given poses.
 
     Returns kcbp.Contacts: pos (n, 3), normal (n, 3) from A to B, dist (n,) (negative when
     penetrating, at most `margin`), tri_a / tri_b (n,), intersect, stats; deepest first, at most
-    max_contacts. The GIL is released during the query."""
+    max_contacts. The GIL is released during the query.
+
+    cache: a kcbp.Cache kept with this pair of shapes while they move along a trajectory (temporal
+    coherence, as the plugin does per pair): the same answers, faster at rest or apart."""
+    if cache is not None and not isinstance(cache, _ext.Cache):
+        raise TypeError(f"collide: cache must be a kcbp.Cache or None, got {type(cache).__name__}")
     ra, ta = pose(pose_a)
     rb, tb = pose(pose_b)
     return _ext._collide(mesh_a, ra, ta, b, rb, tb, _number("margin", margin, float), _number("max_contacts", max_contacts, int),
-                         bool(pairs), bool(boolean_only))
+                         bool(pairs), bool(boolean_only), cache)
 
 
 def _number(name, value, kind):

@@ -1,6 +1,7 @@
 // kcbp._ext.collide: contacts between a Mesh and a Mesh or Primitive at given poses.
 // The pure-Python kcbp.collide parses poses (4x4, (pos, quat) or (pos, 3x3)) and calls this.
 #include <cmath>
+#include <mutex>
 #include <string>
 #include <variant>
 
@@ -18,6 +19,19 @@ namespace {
 
 struct PyContacts {
   CollideResult r;
+};
+
+// A CandidateCache for one pair of shapes along a trajectory, held from Python. It keeps the
+// pair's meshes alive (the core cache checks their addresses, which a freed mesh's successor
+// could reuse) and is reset when handed another pair; one query uses it at a time.
+struct PyCache {
+  CandidateCache cache;
+  std::shared_ptr<const MeshBvh> a, b;  // the pair it holds candidates for (b null: a primitive)
+  std::mutex busy;
+  CandidateCache* for_pair(const std::shared_ptr<const MeshBvh>& pa, const std::shared_ptr<const MeshBvh>& pb) {
+    if (pa != a || pb != b) cache = CandidateCache{}, a = pa, b = pb;
+    return &cache;
+  }
 };
 
 PrimitiveType primitive_type(const std::string& name) {
@@ -124,13 +138,25 @@ void bind_collide(nb::module_& m) {
           d["node_tests"] = c.r.stats.node_tests;
           d["triangle_tests"] = c.r.stats.triangle_tests;
           d["gjk_calls"] = c.r.stats.gjk_calls;
+          d["from_cache"] = c.r.stats.from_candidate_cache;
           return d;
         })
       .def("__repr__", [](const PyContacts& c) { return "<kcbp.Contacts n=" + std::to_string(c.r.contacts.size()) + ">"; });
 
+  nb::class_<PyCache>(m, "Cache",
+                      "Temporal coherence for one pair of shapes queried along a trajectory (kcbp.collide(..., cache=c)):\n"
+                      "the candidates a query reached with a small skin, re-tested alone while the pair moves less than the\n"
+                      "skin, and the separation of a pair apart, which answers while the motion stays below it. Answers are\n"
+                      "those of the plain query, bit for bit. One cache per pair (handed another pair, it starts over).")
+      .def(nb::init<>())
+      .def("__repr__", [](PyCache& c) {
+        std::lock_guard<std::mutex> lock(c.busy);
+        return "<kcbp.Cache " + std::to_string(c.cache.candidates.size()) + " candidates" + (c.cache.apart ? ", apart>" : ">");
+      });
+
   m.def("_collide",
         [](const PyMesh& a, const Mat3& rot_a, const Vec3& pos_a, std::variant<const PyMesh*, const Primitive*> b,
-           const Mat3& rot_b, const Vec3& pos_b, double margin, int max_contacts, bool pairs, bool boolean_only) {
+           const Mat3& rot_b, const Vec3& pos_b, double margin, int max_contacts, bool pairs, bool boolean_only, PyCache* cache) {
           const Pose pa = to_pose(rot_a, pos_a, "pose_a");
           const Pose pb = to_pose(rot_b, pos_b, "pose_b");
           CollideOptions o;
@@ -147,18 +173,22 @@ void bind_collide(nb::module_& m) {
             throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
           if (const PyMesh* const* mb = std::get_if<const PyMesh*>(&b)) {
             std::shared_ptr<const MeshBvh> keep_b = (*mb)->bvh;
-            nb::gil_scoped_release release;
-            collide(*keep_a, pa, *keep_b, pb, o, out->r);
+            nb::gil_scoped_release release;  // released before waiting for the cache: no deadlock with its holder
+            std::unique_lock<std::mutex> lock;
+            if (cache) lock = std::unique_lock<std::mutex>(cache->busy);
+            collide(*keep_a, pa, *keep_b, pb, o, out->r, cache ? cache->for_pair(keep_a, keep_b) : nullptr);
           } else {
             const Primitive prim = *std::get<const Primitive*>(b);
             nb::gil_scoped_release release;
-            collide(*keep_a, pa, prim, pb, o, out->r);
+            std::unique_lock<std::mutex> lock;
+            if (cache) lock = std::unique_lock<std::mutex>(cache->busy);
+            collide(*keep_a, pa, prim, pb, o, out->r, cache ? cache->for_pair(keep_a, nullptr) : nullptr);
           }
           return out.release();
         },
         nb::arg("mesh_a"), nb::arg("rot_a"), nb::arg("pos_a"), nb::arg("b"), nb::arg("rot_b"), nb::arg("pos_b"),
         nb::arg("margin") = 0.0, nb::arg("max_contacts") = 4, nb::arg("pairs") = false, nb::arg("boolean_only") = false,
-        nb::rv_policy::take_ownership);
+        nb::arg("cache").none() = nb::none(), nb::rv_policy::take_ownership);
 }
 
 }  // namespace kcbp::py

@@ -18,6 +18,18 @@ def plugin_loaded():
         pytest.skip(str(e))
 
 
+@pytest.fixture(scope="session")
+def cli():
+    """The kcbp command-line tool of this clone's build (build/bin/kcbp): a failure under make test, else a skip."""
+    from kcbp._paths_runtime import repo_root
+    path = repo_root() / "build" / "bin" / "kcbp"
+    if not path.is_file():
+        if os.environ.get("KCBP_REQUIRE_PLUGIN") == "1":
+            pytest.fail(f"{path} not built (make build)")
+        pytest.skip(f"{path} not built (make build)")
+    return str(path)
+
+
 @pytest.fixture
 def cube_points():
     c = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)

@@ -28,7 +28,6 @@ import numpy as np
 import pytest
 
 import kcbp
-from kcbp._paths_runtime import repo_root
 
 OK = "OK"
 TET = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
@@ -268,16 +267,6 @@ def restore_limit():
     os.environ.pop("KCBP_MAX_MESH_TRIANGLES", None)
     if saved is not None:
         os.environ["KCBP_MAX_MESH_TRIANGLES"] = saved
-
-
-@pytest.fixture(scope="module")
-def cli():
-    path = repo_root() / "build" / "bin" / "kcbp"
-    if not path.is_file():
-        if os.environ.get("KCBP_REQUIRE_PLUGIN") == "1":
-            pytest.fail(f"{path} not built (make build)")
-        pytest.skip(f"{path} not built (make build)")
-    return str(path)
 
 
 @pytest.mark.parametrize("entry", cases("cli"))

@@ -1,23 +1,11 @@
 """`kcbp collide --trajectory` keeps one candidate cache across the poses of a file: the answers
 must be those of the plain command, pose for pose, while one bowl settles into another."""
 import json
-import os
 import subprocess
 
 import numpy as np
-import pytest
 
 from kcbp._paths_runtime import repo_root
-
-
-@pytest.fixture(scope="module")
-def cli():
-    path = repo_root() / "build" / "bin" / "kcbp"
-    if not path.is_file():
-        if os.environ.get("KCBP_REQUIRE_PLUGIN") == "1":
-            pytest.fail(f"{path} not built (make build)")
-        pytest.skip(f"{path} not built (make build)")
-    return str(path)
 
 
 def run(cli, poses, *extra):

@@ -102,6 +102,7 @@ struct QueryStats {
   int node_tests = 0, triangle_tests = 0;
   int gjk_calls = 0;  // node tests that reached GJK
   bool from_candidate_cache = false;  // the query ran the candidates of a CandidateCache, no traversal
+                                      // (or, with no node test at all, answered from its certificate of a pair apart)
 };
 
 struct CollideResult {
@@ -125,6 +126,9 @@ struct CollideResult {
 // query would test exactly is in the list (a pair culled at margin + skin cannot come within the
 // margin), so the query runs those candidates alone, in the same order: the result is the plain
 // query's, bit for bit (only `stats` and the `separation` bound, valid either way, differ).
+// Mesh-mesh pairs apart also keep a certificate: a query that found no contact proved a lower
+// bound on their distance (CollideResult::separation); while B's points have since moved less
+// than that bound less the margin, the answer is again no contact, given without a query.
 // One cache per ordered pair of shapes; the caller keeps it with the pair and must not hand it
 // another pair's BVHs (it checks their addresses, which a new BVH may reuse once the old one is
 // freed).
@@ -144,6 +148,11 @@ struct CandidateCache {
   std::vector<uint8_t> measured;
   bool valid = false;    // the list above holds for a, b, margin (and primitive) at rotation, translation
   bool tracked = false;  // last_* hold the previous query's pose of this pair (for its motion per query)
+  // The certificate of a mesh-mesh pair apart: the separation proven at that pose (B in A's frame).
+  bool apart = false;
+  double apart_separation = 0;
+  glm::dmat3 apart_rotation{1.0};
+  glm::dvec3 apart_translation{0.0};
   void clear() { valid = false, candidates.clear(), gaps.clear(), measured.clear(); }
 };
 
