@@ -221,7 +221,9 @@ int main(int argc, char** argv) {
       run_queries(*a, *b, poses, ob);
       const Run rb = run_queries(*a, *b, poses, ob), rf = run_queries(*a, *b, poses, of);
       // Resting contact: the same full query on shallow poses, cold and then from a candidate
-      // cache made at the pose a moment before (B moved by a millionth of A's size since).
+      // cache made at the pose a moment before (B moved by a millionth of A's size since): the
+      // first query from the new list, and the median of the next nine as B keeps jittering by
+      // that much (a resting body's steps).
       if (shallow_raw.empty()) {
         shallow_raw = shallow_poses(*a, *b, n_poses / 4, 1e-3 * a->length_scale, 13);
         for (const auto& p : shallow_raw) shallow.push_back(to_pose(p));
@@ -230,18 +232,22 @@ int main(int argc, char** argv) {
         for (const auto& p : shallow_raw) pf << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << p[3] << ' ' << p[4] << ' ' << p[5] << ' ' << p[6] << '\n';
       }
       const Run rs = run_queries(*a, *b, shallow, of);
-      std::vector<double> cached_us;
+      std::vector<double> cached_us, steady_us;
       for (const Pose& p : shallow) {
         CandidateCache cache;
         CollideResult res;
         Pose before = p;
         before.translation -= glm::dvec3(1e-6 * a->length_scale);
         collide(*a, Pose{}, *b, before, of, res, &cache);
-        const auto t0 = Clock::now();
-        collide(*a, Pose{}, *b, p, of, res, &cache);
-        cached_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        for (int step = 0; step < 10; ++step) {
+          Pose now = p;
+          now.translation += glm::dvec3(step % 2 ? 1e-6 * a->length_scale : 0.0);
+          const auto t0 = Clock::now();
+          collide(*a, Pose{}, *b, now, of, res, &cache);
+          (step == 0 ? cached_us : steady_us).push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        }
       }
-      const double cached_median = median(cached_us);
+      const double cached_median = median(cached_us), steady_median = median(steady_us);
       // GJK on inner nodes too: needs the clipped inner-node vertices.
       MeshBvhOptions bi = bo;
       bi.inner_vertices = true;
@@ -259,8 +265,8 @@ int main(int argc, char** argv) {
       std::printf("%-16s %4s %6s %9.2f %6.0f %10.1f | %10.2f %8.1f %7.1f %7.1f | %10.2f %8.1f %8.1f |   (GJK on inner nodes too)\n", "", "", "",
                   inner_build_ms, bvh_stats(*ai).bytes_per_node, bvh_stats(*ai).mean_node_vertices, ib.median_us, ib.node_tests, ib.gjk_calls,
                   ib.tri_tests, iff.median_us, iff.node_tests, iff.tri_tests);
-      std::printf("%-16s %4s %6s %9s %6s %10s | %10s %8s %7s %7s | %10.2f %8.1f %8.1f |   (%zu resting poses, 1e-3 deep; from a candidate cache: %.2f us)\n", "", "", "", "", "", "",
-                  "", "", "", "", rs.median_us, rs.node_tests, rs.tri_tests, shallow.size(), cached_median);
+      std::printf("%-16s %4s %6s %9s %6s %10s | %10s %8s %7s %7s | %10.2f %8.1f %8.1f |   (%zu resting poses, 1e-3 deep; from a candidate cache: %.2f us first, %.2f us after)\n", "", "", "", "", "", "",
+                  "", "", "", "", rs.median_us, rs.node_tests, rs.tri_tests, shallow.size(), cached_median, steady_median);
       // Node-test variants at k = 26 (the cascade's levels).
       if (k == 26) {
         for (auto [nt, label] : {std::pair{NodeTest::kSphere, "sphere"}, std::pair{NodeTest::kSlabs, "slabs"}}) {
@@ -278,7 +284,7 @@ int main(int argc, char** argv) {
            << ", \"bool_us\": " << rb.median_us << ", \"full4_us\": " << rf.median_us << ", \"node_tests_bool\": " << rb.node_tests
            << ", \"node_tests_full\": " << rf.node_tests << ", \"gjk_ns\": " << gns << ", \"inner_gjk_build_ms\": " << inner_build_ms << ", \"inner_gjk_bool_us\": " << ib.median_us
            << ", \"inner_gjk_full4_us\": " << iff.median_us << ", \"bytes_per_node\": " << sa.bytes_per_node
-           << ", \"shallow_full4_us\": " << rs.median_us << ", \"shallow_cached_us\": " << cached_median << "}";
+           << ", \"shallow_full4_us\": " << rs.median_us << ", \"shallow_cached_us\": " << cached_median << ", \"shallow_steady_us\": " << steady_median << "}";
       first_json = false;
     }
   }

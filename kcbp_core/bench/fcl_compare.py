@@ -110,7 +110,8 @@ def main(out_dir):
         for k, r in sorted(ks.items()):
             if "shallow_full4_us" in r and sa_us:
                 print(f"{'':16} {k:3} resting contact ({len(shallow)} poses): FCL all {fs:.1f} us, kcbp full4 {r['shallow_full4_us']:.1f} us"
-                      f" ({r['shallow_full4_us'] / fs:.2f}), from a candidate cache {r['shallow_cached_us']:.1f} us ({r['shallow_cached_us'] / fs:.2f})")
+                      f" ({r['shallow_full4_us'] / fs:.2f}), from a candidate cache {r['shallow_cached_us']:.1f} us ({r['shallow_cached_us'] / fs:.2f}) first, "
+                      f"{r['shallow_steady_us']:.1f} us ({r['shallow_steady_us'] / fs:.2f}) after")
 
 
 if __name__ == "__main__":

@@ -299,11 +299,13 @@ struct Query {
 
   // The query again on a CandidateCache's triangle pairs (node_sep == sep): the same pairs that
   // run() would test exactly now, plus some it would cull, in its order. Each pair's boxes first.
-  // A pair tested and found apart gets its exact distance now, less the motion since the list
-  // was made, as its bound at the list's pose (B's points have moved at most that far, so the
-  // distance has changed by at most that), once per list: a near pair of a resting contact is
-  // then skipped while it stays apart, where its plane bound had it tested at every query
-  // (measured: 617 of ball_torus's 1035 tests a step were such pairs, 12k of nut_bolt's 23k).
+  // A pair found apart the second time it is tested from this list gets its exact distance now,
+  // less the motion since the list was made, as its bound at the list's pose (B's points have
+  // moved at most that far, so the distance has changed by at most that): a near pair of a
+  // resting contact is then skipped while it stays apart, where its plane bound had it tested at
+  // every query (measured: 617 of ball_torus's 1035 tests a step were such pairs, 12k of
+  // nut_bolt's 23k). Not the first time: a list of a moving pair is remade after a few queries,
+  // and measuring all its pairs at once doubled the first query from a new list.
   void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, std::vector<float>& gaps,
                       std::vector<uint8_t>& measured, double motion) {
     if (measured.size() != list.size()) measured.assign(list.size(), 0);
@@ -326,10 +328,10 @@ struct Query {
       }
       const size_t intersecting = pairs.size();
       exact_pair(ta_id, ta, tb_id, tb);
-      if (pairs.size() != intersecting || measured[c] || a.triangle_normals[ta_id] == glm::dvec3(0.0) ||
+      if (pairs.size() != intersecting || measured[c] == 2 || a.triangle_normals[ta_id] == glm::dvec3(0.0) ||
           b.triangle_normals[tb_id] == glm::dvec3(0.0))
         continue;  // intersecting (nothing to bound), measured before, or zero area (listed with bound 0, tested as the plain query does)
-      measured[c] = 1;
+      if (measured[c]++ == 0) continue;  // the first time apart: measured the next time
       glm::dvec3 pa, pb;
       const double then = std::sqrt(closest_tri_tri(ta, tb, pa, pb)) - rounding - motion;
       const float bound_then = std::nextafter(float(then), -INFINITY);  // rounded down: still a lower bound

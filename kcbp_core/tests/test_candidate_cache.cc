@@ -190,7 +190,7 @@ TEST(CandidateCache, MeasuredGapsAreLowerBoundsAtTheListsPose) {
   Pose listed;
   listed.rotation = cache.rotation, listed.translation = cache.translation;
   for (size_t c = 0; c < cache.candidates.size(); ++c) {
-    if (!cache.measured[c]) continue;
+    if (cache.measured[c] != 2) continue;
     ++raised;
     const auto [ta, tb] = cache.candidates[c];
     Tri a_tri, b_tri;

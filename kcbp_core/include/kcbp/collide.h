@@ -143,8 +143,8 @@ struct CandidateCache {
   double margin = -1, skin = 0;
   std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
   std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed
-  // Mesh-mesh: per candidate, whether a query from the list has already raised its gap to the
-  // exact distance it found (less the motion since listing); each pair is measured once per list.
+  // Mesh-mesh: per candidate, how many queries from the list found it apart, up to 2: the second
+  // raises its gap to the exact distance it found (less the motion since listing).
   std::vector<uint8_t> measured;
   bool valid = false;    // the list above holds for a, b, margin (and primitive) at rotation, translation
   bool tracked = false;  // last_* hold the previous query's pose of this pair (for its motion per query)
