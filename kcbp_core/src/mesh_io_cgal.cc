@@ -61,8 +61,9 @@ void throw_first_bad_obj_vertex(const std::string& path) {
 
 // CGAL 5.5's PLY reader trusts its header: it indexes the last element when it meets a "property"
 // line before any "element" line, and dereferences a null pointer when a vertex coordinate is not
-// a float or a double (both undefined behaviour, found by fuzzing). Check those in the header
-// first; everything else is left to CGAL.
+// a float or a double (both undefined behaviour, found by fuzzing). It also takes line 2 as the
+// format line whatever it says, so an "element" there declares nothing. Check those in the header
+// as CGAL reads it first; everything else is left to CGAL.
 void check_ply_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line, element;
@@ -72,6 +73,14 @@ void check_ply_header(const std::string& path) {
     std::istringstream words(line);
     std::string word;
     words >> word;
+    if (n == 2) {
+      std::string format, version;
+      words >> format >> version;
+      if (word != "format" || (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") || version.empty())
+        throw InputError(path + ": bad PLY header: line 2 must be 'format ascii|binary_little_endian|binary_big_endian 1.0', got '" +
+                         line + "'");
+      continue;
+    }
     if (word == "element") words >> element;
     if (word == "property") {
       if (element.empty())

@@ -93,6 +93,23 @@ TEST(MeshIo, OffHeadersAreCheckedFirst) {
   expect_error("PLY\n4 1 0\n", "not an OFF file");
 }
 
+// CGAL reads line 2 of a PLY header as its format line, whatever it says: an element declared
+// there was never declared, and the properties after it made CGAL index an empty list (found by
+// the CI fuzz run). The header is checked as CGAL reads it.
+TEST(MeshIo, PlyHeadersAreCheckedAsCgalReadsThem) {
+  auto expect_error = [](const std::string& contents, const std::string& says) {
+    test::TempFile file("bad.ply", contents);
+    const std::string error = error_of(file.path);
+    EXPECT_NE(error.find(says), std::string::npos) << error;
+    EXPECT_NE(error.find(file.path), std::string::npos) << error;
+  };
+  expect_error("ply\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+               "line 2 must be 'format ascii|binary_little_endian|binary_big_endian 1.0', got 'element vertex 3'");
+  expect_error("ply\nformat utf8 1.0\nend_header\n", "line 2 must be");
+  expect_error("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "'property' before any 'element'");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nend_header\n1\n", "must be float or double");
+}
+
 TEST(MeshIo, WritesObjThatReadsBack) {
   test::TempFile out("w.obj", "");
   write_obj(out.path, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}});
