@@ -1,4 +1,5 @@
-// Mesh and point-file reading through CGAL's I/O. With hull_cgal.cc, the only CGAL user.
+// Mesh and point-file reading: OBJ, STL and XYZ through CGAL's I/O, OFF here and PLY in
+// mesh_io_ply.cc (CGAL 5.5's readers of those trusted their files). With hull_cgal.cc, the only CGAL user.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/IO/read_xyz_points.h>
@@ -14,6 +15,7 @@
 
 #include "kcbp/error.h"
 #include "kcbp/mesh_io.h"
+#include "mesh_io_ply.h"
 
 namespace kcbp {
 namespace {
@@ -57,44 +59,6 @@ void throw_first_bad_obj_vertex(const std::string& path) {
     ++vertex;
   }
   throw InputError(path + ": not a valid .obj file (CGAL could not parse it: a face index out of range or a bad line)");
-}
-
-// CGAL 5.5's PLY reader trusts its header: it indexes the last element when it meets a "property"
-// line before any "element" line, and dereferences a null pointer when a vertex coordinate is not
-// a float or a double (both undefined behaviour, found by fuzzing). It also takes line 2 as the
-// format line whatever it says, so an "element" there declares nothing. Check those in the header
-// as CGAL reads it first; everything else is left to CGAL.
-void check_ply_header(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line, element;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (n == 1 && line != "ply") throw InputError(path + ": not a PLY file (the first line is not 'ply')");
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (n == 2) {
-      std::string format, version;
-      words >> format >> version;
-      if (word != "format" || (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") || version.empty())
-        throw InputError(path + ": bad PLY header: line 2 must be 'format ascii|binary_little_endian|binary_big_endian 1.0', got '" +
-                         line + "'");
-      continue;
-    }
-    if (word == "element") words >> element;
-    if (word == "property") {
-      if (element.empty())
-        throw InputError(path + ": bad PLY header: 'property' before any 'element' (line " + std::to_string(n) + ")");
-      std::string type, name;
-      words >> type >> name;
-      const bool coordinate = element == "vertex" && (type == "x" || type == "y" || type == "z" || name == "x" || name == "y" || name == "z");
-      const bool real = type == "float" || type == "float32" || type == "double" || type == "float64";
-      if (coordinate && !real)
-        throw InputError(path + ": PLY vertex coordinates must be float or double, line " + std::to_string(n) + " says '" + line + "'");
-    }
-    if (word == "end_header") return;
-  }
-  throw InputError(path + ": bad PLY header: no 'end_header'");
 }
 
 // ASCII OFF, read here rather than by CGAL 5.5, whose reader trusts the file: it sizes halfedges
@@ -207,10 +171,11 @@ TriMesh read_mesh(const std::string& path) {
     for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
   } else if (ext == "off") {
     read_off(path, mesh);
-  } else if (ext == "obj" || ext == "stl" || ext == "ply") {
+  } else if (ext == "ply") {
+    detail::read_ply(path, mesh);
+  } else if (ext == "obj" || ext == "stl") {
     std::vector<Point> points;
     std::vector<std::vector<std::size_t>> polygons;
-    if (ext == "ply") check_ply_header(path);
     bool ok = false;
     {
       // CGAL prints its own parse warnings to std::cerr; keep them, the error below names the file.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 
 #include "kcbp/error.h"
@@ -93,21 +95,87 @@ TEST(MeshIo, OffHeadersAreCheckedFirst) {
   expect_error("PLY\n4 1 0\n", "not an OFF file");
 }
 
-// CGAL reads line 2 of a PLY header as its format line, whatever it says: an element declared
-// there was never declared, and the properties after it made CGAL index an empty list (found by
-// the CI fuzz run). The header is checked as CGAL reads it.
-TEST(MeshIo, PlyHeadersAreCheckedAsCgalReadsThem) {
+// PLY in all three formats, with the properties exporters add (normals, colours, an extra
+// element), integer coordinates and a quad: read by kcbp's own reader.
+TEST(MeshIo, ReadsPlyInEveryFormat) {
+  const std::string header_tail =
+      "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+      "element face 1\nproperty list uchar int vertex_indices\nelement material 1\nproperty double shine\nend_header\n";
+  test::TempFile ascii("a.ply", "ply\nformat ascii 1.0\ncomment made by hand\n" + header_tail + "0 0 0 1\n1 0 0 2\n1 1 0 3\n0 1 0.5 4\n4 0 1 2 3\n0.5\n");
+  const TriMesh a = read_mesh(ascii.path);
+  ASSERT_EQ(a.vertices.size(), 4u);
+  EXPECT_EQ(a.vertices[3], glm::dvec3(0, 1, 0.5));
+  EXPECT_EQ(a.triangles.size(), 2u);  // the quad, fanned
+  for (bool big : {false, true}) {
+    std::string bin = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") + " 1.0\n" + header_tail;
+    auto put = [&](const void* p, int n) {
+      std::string b(static_cast<const char*>(p), n);
+      if (big) std::reverse(b.begin(), b.end());
+      bin += b;
+    };
+    const float v[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0.5f}};
+    for (int i = 0; i < 4; ++i) {
+      for (float c : v[i]) put(&c, 4);
+      const uint8_t red = uint8_t(i);
+      put(&red, 1);
+    }
+    const uint8_t four = 4;
+    put(&four, 1);
+    for (int32_t i = 0; i < 4; ++i) put(&i, 4);
+    const double shine = 0.5;
+    put(&shine, 8);
+    test::TempFile binary(big ? "b.ply" : "l.ply", bin);
+    const TriMesh b = read_mesh(binary.path);
+    ASSERT_EQ(b.vertices.size(), 4u) << (big ? "big" : "little");
+    EXPECT_EQ(b.vertices[3], glm::dvec3(0, 1, 0.5));
+    EXPECT_EQ(b.triangles, a.triangles);
+  }
+  test::TempFile integer("i.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty int x\nproperty short y\nproperty char z\n"
+                                  "element face 1\nproperty list uchar uint vertex_index\nend_header\n0 0 0\n1 0 -1\n0 1 0\n3 0 1 2\n");
+  const TriMesh i = read_mesh(integer.path);
+  ASSERT_EQ(i.vertices.size(), 3u);
+  EXPECT_EQ(i.vertices[1], glm::dvec3(1, 0, -1));
+  EXPECT_EQ(i.triangles.size(), 1u);
+}
+
+// CGAL 5.5's PLY reader trusted its header (an empty element list indexed, a null pointer on
+// integer coordinates, any line 2 taken for the format, and a hang on a face claiming 4e9
+// indices: found by the CI fuzz runs). Each bad file's error names the file and the problem.
+TEST(MeshIo, PlyFilesAreCheckedBeforeTheyAreTrusted) {
   auto expect_error = [](const std::string& contents, const std::string& says) {
     test::TempFile file("bad.ply", contents);
     const std::string error = error_of(file.path);
     EXPECT_NE(error.find(says), std::string::npos) << error;
     EXPECT_NE(error.find(file.path), std::string::npos) << error;
   };
-  expect_error("ply\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+  const std::string vertices = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string data = "0 0 0\n1 0 0\n0 1 0\n";
+  expect_error("ply\n" + vertices + "end_header\n" + data,
                "line 2 must be 'format ascii|binary_little_endian|binary_big_endian 1.0', got 'element vertex 3'");
   expect_error("ply\nformat utf8 1.0\nend_header\n", "line 2 must be");
   expect_error("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "'property' before any 'element'");
-  expect_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty int x\nend_header\n1\n", "must be float or double");
+  expect_error("ply\nformat ascii 1.0\nelement junk 66666666666\nproperty float a\nend_header\n",
+               "element 'junk' count must be an integer in [0, 2^28], got '66666666666'");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 1RRR\nend_header\n", "got '1RRR'");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nend_header\n0 0\n1 0\n0 1\n",
+               "lacks an x, y or z property");
+  expect_error("ply\nformat ascii 1.0\n" + vertices + "element face 1\nproperty list uint int vertex_indices\nend_header\n" + data +
+                   "4000000000 0 1 2\n",
+               "has length 4000000000, outside [0, 2^20]");
+  expect_error("ply\nformat ascii 1.0\n" + vertices + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + data +
+                   "3 0 1 7\n",
+               "face 0 uses vertex 7");
+  expect_error("ply\nformat ascii 1.0\n" + vertices + "element face 1\nproperty list uchar float vertex_indices\nend_header\n" + data +
+                   "3 0 1 2\n",
+               "must be of an integer type");
+  expect_error("ply\nformat ascii 1.0\n" + vertices + "end_header\n0 0 0\n1 0 zero\n0 1 0\n", "expected a number for a property value, got 'zero'");
+  expect_error("ply\nformat ascii 1.0\n" + vertices + "end_header\n0 0 0\n1 0 0\n0 1          \n", "the file ends before a property value");
+  expect_error("ply\nformat ascii 1.0\n" + vertices + "end_header\n0 0 0\n1 0 0\n", "declares 3 items, more than the rest of the file holds");
+  expect_error("ply\nformat binary_little_endian 1.0\nelement vertex 200000\nproperty float x\nproperty float y\nproperty float z\n"
+               "end_header\n" + std::string(36, '\0'),
+               "declares 200000 items, more than the rest of the file holds");
+  expect_error("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n", "no 'end_header'");
+  expect_error("ply\nformat ascii 1.0\nbogus line\nend_header\n", "unknown header line 'bogus line'");
 }
 
 TEST(MeshIo, WritesObjThatReadsBack) {
