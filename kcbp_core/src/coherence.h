@@ -57,17 +57,22 @@ constexpr size_t kMaxCachedCandidates = size_t(1) << 20;  // 8 MiB; beyond it th
 struct CacheUse {
   bool from_list = false;
   double motion = 0;  // since the list was made (from_list only)
+  bool lasting = false;  // the list's skin holds kLastingQueries queries at the pair's motion per query
 };
+
+// A list this many queries long at the pair's pace is worth measuring its near pairs for
+// (collide_mesh.cc, run_candidates); a list of a moving pair, remade every few queries, is not.
+constexpr double kLastingQueries = 10;
 inline CacheUse use_cache(CandidateCache& cache, bool this_pair, double reach, double size, const glm::dmat3& r, const glm::dvec3& t) {
   const bool same = this_pair && cache.valid;
   const double motion = same ? motion_bound(reach, cache.rotation, cache.translation, r, t) : 0.0;
   const double step = this_pair && cache.tracked ? motion_bound(reach, cache.last_rotation, cache.last_translation, r, t) : 0.0;
   const double skin = skin_for(size, step);
   cache.last_rotation = r, cache.last_translation = t, cache.tracked = true;
-  if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion};
+  if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion, cache.skin >= kLastingQueries * step};
   cache.clear();
   cache.rotation = r, cache.translation = t, cache.skin = skin;
-  return {false, 0.0};
+  return {false, 0.0, false};
 }
 
 // After a query made the cache's list (with cache.skin > 0), or made none (skin 0).

@@ -299,15 +299,17 @@ struct Query {
 
   // The query again on a CandidateCache's triangle pairs (node_sep == sep): the same pairs that
   // run() would test exactly now, plus some it would cull, in its order. Each pair's boxes first.
-  // A pair found apart the second time it is tested from this list gets its exact distance now,
-  // less the motion since the list was made, as its bound at the list's pose (B's points have
-  // moved at most that far, so the distance has changed by at most that): a near pair of a
-  // resting contact is then skipped while it stays apart, where its plane bound had it tested at
-  // every query (measured: 617 of ball_torus's 1035 tests a step were such pairs, 12k of
-  // nut_bolt's 23k). Not the first time: a list of a moving pair is remade after a few queries,
-  // and measuring all its pairs at once doubled the first query from a new list.
+  // With `measure` (a list that lasts: kLastingQueries) and a contact found, a near pair found
+  // apart the second time from this list gets its exact distance now, less the motion since the
+  // list was made, as its bound at the list's pose (B's points have moved at most that far, so
+  // the distance has changed by at most that): a near pair of a resting contact is then skipped
+  // while it stays apart, where its plane bound had it tested at every query (measured: 617 of
+  // ball_torus's 1035 tests a step were such pairs, 12k of nut_bolt's 23k). Not the first time:
+  // measuring all of a new list's pairs at once doubled the first query from it. Not before a
+  // contact (a pair that may be apart): measured, peg_in_hole, sliding in its hole without
+  // touching it, lost 9% a step with its gaps raised.
   void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, std::vector<float>& gaps,
-                      std::vector<uint8_t>& measured, double motion) {
+                      std::vector<uint8_t>& measured, double motion, bool measure) {
     if (measured.size() != list.size()) measured.assign(list.size(), 0);
     const double rounding = 1e-12 * (a.length_scale + b.length_scale);  // of the closest points' distance
     for (size_t c = 0; c < list.size(); ++c) {
@@ -324,6 +326,10 @@ struct Query {
       const glm::dvec3 lo_b = box_low(tb), hi_b = box_high(tb);
       if (box_apart(lo_b, hi_b, lo_a, hi_a)) {
         if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + sep);  // A's box holds sep
+        continue;
+      }
+      if (!measure || track) {  // track: no contact found yet, this query may prove the pair apart
+        exact_pair(ta_id, ta, tb_id, tb);
         continue;
       }
       const size_t intersecting = pairs.size();
@@ -442,7 +448,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       // candidates bound themselves. A separated pair near contact so keeps its certificate.
       q.bound(o.margin + cache->skin - use.motion);
       out.stats.from_candidate_cache = true;
-      q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion);
+      q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion, use.lasting);
     } else {
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
       if (cache->skin > 0) {
