@@ -1,5 +1,5 @@
-// Mesh and point-file reading: OBJ, STL and XYZ through CGAL's I/O, OFF here and PLY in
-// mesh_io_ply.cc (CGAL 5.5's readers of those trusted their files). With hull_cgal.cc, the only CGAL user.
+// Mesh and point-file reading: STL and XYZ through CGAL's I/O, OFF here, OBJ and PLY in
+// mesh_io_obj.cc and mesh_io_ply.cc (CGAL 5.5's readers of those trusted their files). With hull_cgal.cc, the only CGAL user.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/IO/read_xyz_points.h>
@@ -15,6 +15,7 @@
 
 #include "kcbp/error.h"
 #include "kcbp/mesh_io.h"
+#include "mesh_io_obj.h"
 #include "mesh_io_ply.h"
 
 namespace kcbp {
@@ -35,30 +36,6 @@ std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-// CGAL's reader stops at a coordinate it cannot read ("nan", "inf", garbage) without saying
-// where: scan the vertex lines once more to name the first bad vertex. Diagnostics only.
-void throw_first_bad_obj_vertex(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  size_t vertex = 0, number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
-    std::istringstream fields(line.substr(2));
-    std::string field;
-    for (int c = 0; c < 3; ++c) {
-      char* end = nullptr;
-      const bool got = static_cast<bool>(fields >> field);
-      const double v = got ? std::strtod(field.c_str(), &end) : 0.0;
-      if (!got || *end || !std::isfinite(v))
-        throw InputError(path + ": vertex " + std::to_string(vertex) + " (line " + std::to_string(number) +
-                         ") is not finite or not a number: '" + line + "'");
-    }
-    ++vertex;
-  }
-  throw InputError(path + ": not a valid .obj file (CGAL could not parse it: a face index out of range or a bad line)");
 }
 
 // ASCII OFF, read here rather than by CGAL 5.5, whose reader trusts the file: it sizes halfedges
@@ -173,7 +150,9 @@ TriMesh read_mesh(const std::string& path) {
     read_off(path, mesh);
   } else if (ext == "ply") {
     detail::read_ply(path, mesh);
-  } else if (ext == "obj" || ext == "stl") {
+  } else if (ext == "obj") {
+    detail::read_obj(path, mesh);
+  } else if (ext == "stl") {
     std::vector<Point> points;
     std::vector<std::vector<std::size_t>> polygons;
     bool ok = false;
@@ -182,7 +161,6 @@ TriMesh read_mesh(const std::string& path) {
       ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
     }
     if (!ok) {
-      if (ext == "obj") throw_first_bad_obj_vertex(path);
       throw InputError(path + ": not a valid ." + ext + " file (CGAL could not parse it: a bad number, a face index out of range, or a truncated file)");
     }
     for (const auto& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 
@@ -176,6 +177,34 @@ TEST(MeshIo, PlyFilesAreCheckedBeforeTheyAreTrusted) {
                "declares 200000 items, more than the rest of the file holds");
   expect_error("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n", "no 'end_header'");
   expect_error("ply\nformat ascii 1.0\nbogus line\nend_header\n", "unknown header line 'bogus line'");
+}
+
+// OBJ statements kcbp reads (v, f with i, i/t, i//n, i/t/n and negative references) and the
+// faults it names. CGAL 5.5 dropped a face with an unreadable index without a word (the mesh
+// silently lost a triangle) and read "4x" as 4.
+TEST(MeshIo, ObjFacesAreCheckedReferenceByReference) {
+  test::TempFile forms("forms.obj",
+                       "# a comment\no tet\nv 0 0 0\nv 1 0 0 1.0\nv 0 1 0 0.5 0.5 0.5\nvt 0 0\nvn 0 0 1\nv 0 0 1\ng side\ns off\n"
+                       "f 1/1 3/1 2/1\nf 1//1 2//1 4//1\nf 1/1/1 4/1/1 3/1/1\nf -3 -2 -1\nl 1 2\n");
+  const TriMesh m = read_mesh(forms.path);
+  ASSERT_EQ(m.vertices.size(), 4u);
+  ASSERT_EQ(m.triangles.size(), 4u);
+  EXPECT_EQ(m.triangles[3], (std::array<uint32_t, 3>{1, 2, 3}));  // -3 -2 -1 of four vertices
+  auto expect_error = [](const std::string& contents, const std::string& says) {
+    test::TempFile file("bad.obj", contents);
+    const std::string error = error_of(file.path);
+    EXPECT_NE(error.find(says), std::string::npos) << error;
+    EXPECT_NE(error.find(file.path), std::string::npos) << error;
+  };
+  const std::string tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  expect_error(tet + "f 1 2 3\nf 1 2 99999999999999999999999\n",
+               "line 6 has a vertex reference '99999999999999999999999' that is not a nonzero integer");
+  expect_error(tet + "f 1 2 4x\n", "reference '4x' that is not a nonzero integer");
+  expect_error(tet + "f 0 1 2\n", "reference '0' that is not a nonzero integer");
+  expect_error(tet + "f 1 2 5\n", "line 5: face uses vertex 5 but the file has 4 vertices");
+  expect_error(tet + "f -1 -2 -5\n", "refers back 5 vertices with 4 read");
+  expect_error("v 0 0\n", "vertex 0 (line 1) has fewer than 3 coordinates");
+  expect_error("v 0 0 1e400\n", "vertex 0 (line 1) is not finite or not a number");
 }
 
 TEST(MeshIo, WritesObjThatReadsBack) {
