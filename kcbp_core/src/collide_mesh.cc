@@ -35,23 +35,25 @@ struct SlabFrame {
       ax[j] = float(std::abs(r.x)), ay[j] = float(std::abs(r.y)), az[j] = float(std::abs(r.z));
     }
   }
-  // True when the box (centre c in the slabs' frame, half extents e in its own frame) lies
-  // beyond some slab of `off` by more than sep. Branch-free over j so that it vectorises.
-  bool separates(const float* off, const glm::vec3& c, const glm::vec3& e, float sep) const {
+  // How far the box (centre c in the slabs' frame, half extents e in its own frame) lies beyond
+  // the farthest slab of `off`: a lower bound on the distance (the normals are unit); the pair
+  // separates when it exceeds the cull distance. Eight independent lanes so that it vectorises,
+  // one pass for both the test and the query's separation bound (measured: a second pass for
+  // the bound of a culled pair was 3% of a cold resting query).
+  float largest_gap(const float* off, const glm::vec3& c, const glm::vec3& e) const {
     const size_t k = nx.size();
-    int any = 0;
-    for (size_t j = 0; j < k; ++j) {
-      const float low = nx[j] * c.x + ny[j] * c.y + nz[j] * c.z - (ax[j] * e.x + ay[j] * e.y + az[j] * e.z);
-      any |= low - off[j] > sep;
-    }
-    return any != 0;
-  }
-  // The largest of those gaps: a lower bound on the distance (the normals are unit). Only run
-  // on a pair that separates, for the query's separation bound.
-  float max_gap(const float* off, const glm::vec3& c, const glm::vec3& e) const {
+    auto gap = [&](size_t j) { return nx[j] * c.x + ny[j] * c.y + nz[j] * c.z - (ax[j] * e.x + ay[j] * e.y + az[j] * e.z) - off[j]; };
+    float lane[8];
+    for (float& l : lane) l = -INFINITY;
+    size_t j = 0;
+    for (; j + 8 <= k; j += 8)
+      for (size_t l = 0; l < 8; ++l) {
+        const float g = gap(j + l);
+        lane[l] = g > lane[l] ? g : lane[l];
+      }
     float g = -INFINITY;
-    for (size_t j = 0, k = nx.size(); j < k; ++j)
-      g = std::max(g, nx[j] * c.x + ny[j] * c.y + nz[j] * c.z - (ax[j] * e.x + ay[j] * e.y + az[j] * e.z) - off[j]);
+    for (; j < k; ++j) g = std::max(g, gap(j));
+    for (float l : lane) g = std::max(g, l);
     return g;
   }
 };
@@ -126,13 +128,13 @@ struct Query {
         return false;
       }
     if (na.leaf() && nb.leaf()) return true;  // slabs there: -3% to -10% query time on the scene pairs
-    if (slabs_a.separates(a.node_offsets(ia), glm::vec3(cb), nb.half, fsep)) {
-      if (track) bound(slabs_a.max_gap(a.node_offsets(ia), glm::vec3(cb), nb.half) - slop);
+    if (const float g = slabs_a.largest_gap(a.node_offsets(ia), glm::vec3(cb), nb.half); g > fsep) {
+      if (track) bound(g - slop);
       return false;
     }
     const glm::vec3 ca_in_b(f.apply_inverse(ca));
-    if (slabs_b.separates(b.node_offsets(ib), ca_in_b, na.half, fsep)) {
-      if (track) bound(slabs_b.max_gap(b.node_offsets(ib), ca_in_b, na.half) - slop);
+    if (const float g = slabs_b.largest_gap(b.node_offsets(ib), ca_in_b, na.half); g > fsep) {
+      if (track) bound(g - slop);
       return false;
     }
     if (o.node_test == NodeTest::kSlabs || na.vert_count == 0 || nb.vert_count == 0) return true;
