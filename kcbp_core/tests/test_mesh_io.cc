@@ -24,6 +24,14 @@ std::string error_of(const std::string& path) {
   return "no error";
 }
 
+// Reads `contents` as a file called `name`: the error must name the file and say `says`.
+void expect_read_error(const std::string& name, const std::string& contents, const std::string& says) {
+  test::TempFile file(name, contents);
+  const std::string error = error_of(file.path);
+  EXPECT_NE(error.find(says), std::string::npos) << error;
+  EXPECT_NE(error.find(file.path), std::string::npos) << error;
+}
+
 TEST(MeshIo, ReadsObjOffPlyAndXyz) {
   test::TempFile obj("t.obj", kTetraObj);
   const TriMesh m = read_mesh(obj.path);
@@ -78,12 +86,7 @@ TEST(MeshIo, OffHeadersAreCheckedFirst) {
   test::TempFile commented("c.off", "# a comment\nOFF # more\n# counts next\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(commented.path).triangles.size(), 1u);
   // Each bad file's error names the file and says what is wrong.
-  auto expect_error = [](const std::string& contents, const std::string& says) {
-    test::TempFile file("bad.off", contents);
-    const std::string error = error_of(file.path);
-    EXPECT_NE(error.find(says), std::string::npos) << error;
-    EXPECT_NE(error.find(file.path), std::string::npos) << error;
-  };
+  const auto expect_error = [](const std::string& contents, const std::string& says) { expect_read_error("bad.off", contents, says); };
   expect_error(std::string("OFF BINARY\n") + std::string(12, '\xff'), "binary OFF files are not supported");
   expect_error("OFF\n4000000000 1 0\n", "count 4000000000 is out of range");
   expect_error("OFF\n-4 1 0\n", "out of range");
@@ -143,12 +146,7 @@ TEST(MeshIo, ReadsPlyInEveryFormat) {
 // integer coordinates, any line 2 taken for the format, and a hang on a face claiming 4e9
 // indices: found by the CI fuzz runs). Each bad file's error names the file and the problem.
 TEST(MeshIo, PlyFilesAreCheckedBeforeTheyAreTrusted) {
-  auto expect_error = [](const std::string& contents, const std::string& says) {
-    test::TempFile file("bad.ply", contents);
-    const std::string error = error_of(file.path);
-    EXPECT_NE(error.find(says), std::string::npos) << error;
-    EXPECT_NE(error.find(file.path), std::string::npos) << error;
-  };
+  const auto expect_error = [](const std::string& contents, const std::string& says) { expect_read_error("bad.ply", contents, says); };
   const std::string vertices = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
   const std::string data = "0 0 0\n1 0 0\n0 1 0\n";
   expect_error("ply\n" + vertices + "end_header\n" + data,
@@ -190,12 +188,7 @@ TEST(MeshIo, ObjFacesAreCheckedReferenceByReference) {
   ASSERT_EQ(m.vertices.size(), 4u);
   ASSERT_EQ(m.triangles.size(), 4u);
   EXPECT_EQ(m.triangles[3], (std::array<uint32_t, 3>{1, 2, 3}));  // -3 -2 -1 of four vertices
-  auto expect_error = [](const std::string& contents, const std::string& says) {
-    test::TempFile file("bad.obj", contents);
-    const std::string error = error_of(file.path);
-    EXPECT_NE(error.find(says), std::string::npos) << error;
-    EXPECT_NE(error.find(file.path), std::string::npos) << error;
-  };
+  const auto expect_error = [](const std::string& contents, const std::string& says) { expect_read_error("bad.obj", contents, says); };
   const std::string tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
   expect_error(tet + "f 1 2 3\nf 1 2 99999999999999999999999\n",
                "line 6 has a vertex reference '99999999999999999999999' that is not a nonzero integer");
