@@ -9,6 +9,7 @@ add_library(kcbp_core STATIC
   src/kdop.cc
   src/mesh_io_cgal.cc
   src/mesh_io_obj.cc
+  src/mesh_io_off.cc
   src/mesh_io_ply.cc
   src/mesh_limits.cc
   src/normals.cc

@@ -6,7 +6,7 @@
 // Every coordinate must be a finite number and every reference an integer naming a vertex of
 // the file; an error names the line. Texture and normal references, and every other statement
 // (vt, vn, g, o, s, usemtl, mtllib, l, p, comments), are ignored.
-#include "mesh_io_obj.h"
+#include "mesh_readers.h"
 
 #include <cerrno>
 #include <cmath>
@@ -72,10 +72,7 @@ void read_obj(const std::string& path, TriMesh& mesh) {
       if (r >= nv)
         throw InputError(path + ": line " + std::to_string(face.line) + ": face uses vertex " + std::to_string(r + 1) +
                          " but the file has " + std::to_string(nv) + " vertices");
-    // Polygons are fanned into triangles; faces of fewer than 3 vertices carry no area and are dropped.
-    for (size_t j = 1; j + 1 < face.refs.size(); ++j)
-      mesh.triangles.push_back({static_cast<uint32_t>(face.refs[0]), static_cast<uint32_t>(face.refs[j]),
-                                static_cast<uint32_t>(face.refs[j + 1])});
+    append_fan(mesh, face.refs);
   }
 }
 

@@ -8,7 +8,7 @@
 // no more items or entries than the bytes left in the file could hold; coordinates of any
 // numeric type; face indices integers below the vertex count. Elements other than "vertex" and
 // "face" (and properties other than x, y, z and vertex_indices / vertex_index) are read past.
-#include "mesh_io_ply.h"
+#include "mesh_readers.h"
 
 #include <cctype>
 #include <cerrno>
@@ -259,9 +259,7 @@ void read_ply(const std::string& path, TriMesh& mesh) {
         }
       }
       if (is_vertex) mesh.vertices.push_back(v);
-      // Polygons are fanned into triangles; faces of fewer than 3 vertices carry no area and are dropped.
-      if (is_face)
-        for (size_t j = 1; j + 1 < face.size(); ++j) mesh.triangles.push_back({face[0], face[j], face[j + 1]});
+      if (is_face) append_fan(mesh, face);
     }
   }
 }

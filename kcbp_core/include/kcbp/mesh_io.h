@@ -1,7 +1,7 @@
-// Reading meshes and point sets: OBJ, STL (binary and ASCII) and PLY through CGAL's I/O (PLY
-// headers checked first), ASCII OFF by kcbp itself (CGAL 5.5's OFF reader trusts counts and
-// indices: undefined behaviour on hostile files, found by fuzzing), and plain XYZ point files
-// (one "x y z" per line).
+// Reading meshes and point sets: OBJ, PLY (ASCII and binary) and ASCII OFF by kcbp itself
+// (CGAL 5.5's readers of those hung, read out of bounds or dropped faces silently on hostile
+// files: found by fuzzing), STL (binary and ASCII) and plain XYZ point files (one "x y z" per
+// line) through CGAL's I/O.
 #pragma once
 #include <array>
 #include <cstdint>
