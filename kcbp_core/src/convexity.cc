@@ -71,25 +71,25 @@ bool closed_oriented(const TriMesh& mesh) {
   return true;
 }
 
-// Convex: the enclosed volume equals the hull's and the mesh is closed. The volumes are compared
-// first: a concave mesh (every mesh kcbp then builds a BVH for) is told apart without welding
-// its vertices (measured: the weld and edge checks were 10% of a bowl's load).
-bool volume_matches_and_closed(const TriMesh& mesh, double hull_volume, double relative_tolerance) {
-  if (!(std::fabs(std::fabs(signed_volume(mesh)) - hull_volume) <= relative_tolerance * hull_volume)) return false;
-  return closed_oriented(mesh);
+bool volume_matches(const TriMesh& mesh, double hull_volume, double relative_tolerance) {
+  return std::fabs(std::fabs(signed_volume(mesh)) - hull_volume) <= relative_tolerance * hull_volume;
 }
 
 }  // namespace
 
+// Convex: closed, and the enclosed volume equals the hull's. The cheaper test runs first: here
+// the closedness (welding is cheaper than CGAL's exact hull, which an open mesh then skips)...
 bool is_convex_mesh(const TriMesh& mesh, double relative_tolerance) {
-  if (mesh.triangles.size() < 4 || !spans_volume(mesh.vertices)) return false;
-  const double hull = exact_hull(mesh.vertices, mesh.name.c_str()).volume;  // > 0: spans_volume above
-  return volume_matches_and_closed(mesh, hull, relative_tolerance);
+  if (mesh.triangles.size() < 4 || !spans_volume(mesh.vertices) || !closed_oriented(mesh)) return false;
+  return volume_matches(mesh, exact_hull(mesh.vertices, mesh.name.c_str()).volume, relative_tolerance);  // > 0: spans_volume
 }
 
+// ... and here, with the hull's volume given, the volumes: a concave mesh (every mesh kcbp then
+// builds a BVH for) is told apart without welding its vertices (measured: the weld and edge
+// checks were 10% of a bowl's load).
 bool is_convex_mesh_with_hull_volume(const TriMesh& mesh, double hull_volume, double relative_tolerance) {
   if (mesh.triangles.size() < 4 || !(hull_volume > 0)) return false;
-  return volume_matches_and_closed(mesh, hull_volume, relative_tolerance);
+  return volume_matches(mesh, hull_volume, relative_tolerance) && closed_oriented(mesh);
 }
 
 }  // namespace kcbp
