@@ -171,17 +171,17 @@ void bind_collide(nb::module_& m) {
             throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
           if (const Primitive* const* pb = std::get_if<const Primitive*>(&b); pb && !*pb)
             throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
+          // Taken after the GIL is released: a thread waiting for the cache never holds up its holder.
+          auto hold_cache = [&] { return cache ? std::unique_lock<std::mutex>(cache->busy) : std::unique_lock<std::mutex>(); };
           if (const PyMesh* const* mb = std::get_if<const PyMesh*>(&b)) {
             std::shared_ptr<const MeshBvh> keep_b = (*mb)->bvh;
-            nb::gil_scoped_release release;  // released before waiting for the cache: no deadlock with its holder
-            std::unique_lock<std::mutex> lock;
-            if (cache) lock = std::unique_lock<std::mutex>(cache->busy);
+            nb::gil_scoped_release release;
+            const auto lock = hold_cache();
             collide(*keep_a, pa, *keep_b, pb, o, out->r, cache ? cache->for_pair(keep_a, keep_b) : nullptr);
           } else {
             const Primitive prim = *std::get<const Primitive*>(b);
             nb::gil_scoped_release release;
-            std::unique_lock<std::mutex> lock;
-            if (cache) lock = std::unique_lock<std::mutex>(cache->busy);
+            const auto lock = hold_cache();
             collide(*keep_a, pa, prim, pb, o, out->r, cache ? cache->for_pair(keep_a, nullptr) : nullptr);
           }
           return out.release();
