@@ -312,7 +312,7 @@ struct Query {
   // touching it, lost 9% a step with its gaps raised.
   void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, std::vector<float>& gaps,
                       std::vector<uint8_t>& measured, double motion, bool measure) {
-    if (measured.size() != list.size()) measured.assign(list.size(), 0);
+    if (measure && measured.size() != list.size()) measured.assign(list.size(), 0);  // read only when measuring
     const double rounding = 1e-12 * (a.length_scale + b.length_scale);  // of the closest points' distance
     for (size_t c = 0; c < list.size(); ++c) {
       const double apart = double(gaps[c]) - motion;  // a lower bound on the pair's distance now
