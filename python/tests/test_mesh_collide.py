@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import kcbp
+from kcbp.suites import scene_shape
 from conftest import box_mesh
 
 
@@ -121,32 +122,21 @@ def test_long_calls_release_the_gil():
 
 
 def _ring_and_ball():
-    """A ball seated in a torus ring (their BVHs built here from numpy arrays)."""
-    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 40, endpoint=False), np.linspace(0, 2 * np.pi, 24, endpoint=False), indexing="ij")
-    ring_v = np.stack([(1 + 0.3 * np.cos(v)) * np.cos(u), (1 + 0.3 * np.cos(v)) * np.sin(u), 0.3 * np.sin(v)], -1).reshape(-1, 3)
-    idx = lambda i, j: (i % 40) * 24 + (j % 24)
-    ring_f = [[idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)] for i in range(40) for j in range(24)]
-    ring_f += [[idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)] for i in range(40) for j in range(24)]
-    t, p = np.meshgrid(np.linspace(0, np.pi, 17)[1:-1], np.linspace(0, 2 * np.pi, 32, endpoint=False), indexing="ij")
-    ball_v = np.concatenate([[[0, 0, 0.8]], 0.8 * np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], -1).reshape(-1, 3),
-                             [[0, 0, -0.8]]])
-    ring_idx = lambda i, j: 1 + i * 32 + (j % 32)
-    ball_f = [[0, ring_idx(0, j), ring_idx(0, j + 1)] for j in range(32)]
-    ball_f += [[ring_idx(i, j), ring_idx(i + 1, j), ring_idx(i + 1, j + 1)] for i in range(14) for j in range(32)]
-    ball_f += [[ring_idx(i, j), ring_idx(i + 1, j + 1), ring_idx(i, j + 1)] for i in range(14) for j in range(32)]
-    ball_f += [[len(ball_v) - 1, ring_idx(14, j + 1), ring_idx(14, j)] for j in range(32)]
-    return kcbp.Mesh(ring_v, np.array(ring_f)), kcbp.Mesh(ball_v, np.array(ball_f))
+    """The ball_torus scene's torus (major radius 0.1, tube 0.04) and ball (r 0.08) as kcbp meshes,
+    and how far along the torus's axis, x in its geom frame (MuJoCo aligns a mesh with its
+    principal axes), the ball seats in the ring."""
+    torus, ball = (scene_shape("ball_torus.xml", g) for g in ("torus", "ball"))
+    return kcbp.Mesh(torus.vertices, torus.faces), kcbp.Mesh(ball.vertices, ball.faces), np.sqrt(0.12 ** 2 - 0.1 ** 2)
 
 
 def test_a_cache_gives_the_plain_answers_along_a_trajectory():
-    ring, ball = _ring_and_ball()
+    ring, ball, seat = _ring_and_ball()
     cache = kcbp.Cache()
     rng = np.random.default_rng(2)
-    seat = np.sqrt(1.1 ** 2 - 1.0)
     from_cache = 0
     # Resting slightly sunk in the ring, then lifted clear of it (the certificate of a pair apart).
-    for i, z in enumerate(np.concatenate([np.full(60, seat - 0.005), np.full(60, seat + 0.02)])):
-        pose_b = (np.array([0, 0, z]) + 1e-6 * rng.standard_normal(3), [1, 1e-6 * i, 0, 0])
+    for i, z in enumerate(np.concatenate([np.full(60, seat - 0.0005), np.full(60, seat + 0.002)])):
+        pose_b = (np.array([z, 0, 0]) + 1e-7 * rng.standard_normal(3), [1, 1e-6 * i, 0, 0])
         plain = kcbp.collide(ring, None, ball, pose_b, max_contacts=8, pairs=True)
         cached = kcbp.collide(ring, None, ball, pose_b, max_contacts=8, pairs=True, cache=cache)
         assert plain.intersect == cached.intersect == (i < 60)
@@ -156,25 +146,27 @@ def test_a_cache_gives_the_plain_answers_along_a_trajectory():
         assert not plain.stats["from_cache"]
     assert from_cache > 100, from_cache
     # Another pair with the same cache starts over, and still answers as the plain query does.
-    sphere = kcbp.Primitive("sphere", [0.8])
-    for z in (seat - 0.005, seat - 0.005):
-        plain = kcbp.collide(ring, None, sphere, ([0, 0, z], [1, 0, 0, 0]))
-        cached = kcbp.collide(ring, None, sphere, ([0, 0, z], [1, 0, 0, 0]), cache=cache)
+    sphere = kcbp.Primitive("sphere", [0.08])
+    for x in (seat - 0.0005, seat - 0.0005):
+        plain = kcbp.collide(ring, None, sphere, ([x, 0, 0], [1, 0, 0, 0]))
+        cached = kcbp.collide(ring, None, sphere, ([x, 0, 0], [1, 0, 0, 0]), cache=cache)
+        assert len(plain) > 0
         np.testing.assert_array_equal(plain.dist, cached.dist)
     with pytest.raises(TypeError, match="cache must be a kcbp.Cache"):
         kcbp.collide(ring, None, ball, None, cache="yes")
 
 
 def test_one_cache_shared_by_threads_stays_correct():
-    ring, ball = _ring_and_ball()
+    ring, ball, seat = _ring_and_ball()
+    seat -= 0.0005
     cache = kcbp.Cache()
-    seat = np.sqrt(1.1 ** 2 - 1.0) - 0.005
-    expected = kcbp.collide(ring, None, ball, ([0, 0, seat], [1, 0, 0, 0])).dist
+    expected = kcbp.collide(ring, None, ball, ([seat, 0, 0], [1, 0, 0, 0])).dist
+    assert len(expected) > 0
     errors = []
 
     def work():
         for _ in range(30):
-            got = kcbp.collide(ring, None, ball, ([0, 0, seat], [1, 0, 0, 0]), cache=cache).dist
+            got = kcbp.collide(ring, None, ball, ([seat, 0, 0], [1, 0, 0, 0]), cache=cache).dist
             if not np.array_equal(got, expected):
                 errors.append(got)
 
