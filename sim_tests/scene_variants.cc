@@ -87,11 +87,18 @@ ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error,
   return Compile(spec.get(), error, compile_seconds);
 }
 
-ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, const std::string& value, std::string* error) {
+std::string SceneText(const std::string& file) {
   std::ifstream in(ScenePath(file));
   std::stringstream text;
   text << in.rdbuf();
   std::string xml = text.str();
+  const std::string from = "meshdir=\"../";  // parsed from a string: no file to be relative to
+  if (const size_t at = xml.find(from); at != std::string::npos) xml.replace(at, from.size(), "meshdir=\"" + ModelsDir() + "/");
+  return xml;
+}
+
+ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, const std::string& value, std::string* error) {
+  std::string xml = SceneText(file);
   auto replace = [&](const std::string& from, const std::string& to) {
     const size_t at = xml.find(from);
     if (at == std::string::npos) return false;
@@ -102,7 +109,6 @@ ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, co
     if (error) *error = file + ": no <instance name=\"kcbp\"/> to configure";
     return nullptr;
   }
-  replace("meshdir=\"../", "meshdir=\"" + ModelsDir() + "/");  // parsed from a string: no file to be relative to
   return LoadXmlString(xml, error);
 }
 

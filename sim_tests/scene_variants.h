@@ -25,6 +25,8 @@ std::string ScenePath(const std::string& file);  // models/scenes/<file>
 // *compile_seconds (when given) gets the time of mj_compile alone.
 ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error,
                    double* compile_seconds = nullptr);
+// The text of models/scenes/<file>, its meshdir made absolute so that LoadXmlString compiles it.
+std::string SceneText(const std::string& file);
 // The scene as written, with <config key="KEY" value="VALUE"/> added to its kcbp.collision
 // instance (written <instance name="kcbp"/> in every scene of models/scenes/).
 ModelPtr LoadSceneWithConfig(const std::string& file, const std::string& key, const std::string& value, std::string* error);

@@ -65,6 +65,32 @@ TEST_F(CavityTest, BallInTorusNeverPassesThroughNorGainsEnergy) {
   EXPECT_LT(max_kinetic, 1e-5);
 }
 
+// The ball of ball_torus.xml as a sphere primitive: a sphere-mesh pair, where MuJoCo takes one
+// contact, which must stand for the whole ring. With the deepest point alone the ball was pushed
+// from side to side: it rested 6.6 mm low, off the axis, rocking at 0.2 rad/s.
+TEST_F(CavityTest, SpherePrimitiveRestsInTorusHoleOnOneContact) {
+  std::string xml = SceneText("ball_torus.xml"), error;
+  const std::string mesh_ball = "type=\"mesh\" mesh=\"ball\"";
+  ASSERT_NE(xml.find(mesh_ball), std::string::npos);
+  xml.replace(xml.find(mesh_ball), mesh_ball.size(), "type=\"sphere\" size=\"0.08\"");
+  ModelPtr m = LoadXmlString(xml, &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 2.0);
+  double fastest = 0;
+  int most_contacts = 0;
+  while (d->time < 2.5) {
+    mj_step(m.get(), d.get());
+    for (int i = 0; i < 6; ++i) fastest = std::max(fastest, std::fabs(d->qvel[i]));
+    most_contacts = std::max(most_contacts, d->ncon);
+  }
+  const mjtNum* ball = BodyPos(m.get(), d.get(), "ball");
+  EXPECT_NEAR(ball[2], TorusRestZ(), kRestTolerance);
+  EXPECT_NEAR(std::hypot(ball[0], ball[1]), 0.0, kRestTolerance);
+  EXPECT_EQ(most_contacts, 1);  // MuJoCo's cap for the pair
+  EXPECT_LT(fastest, 1e-3) << "still moving (m/s or rad/s) half a second after resting";
+}
+
 // A sphere primitive (sphere-mesh pair, one contact) on the bowl's smooth inner bottom.
 TEST_F(CavityTest, BallRestsOnBowlBottomAtGeometricAnswer) {
   ModelPtr m = Scene("ball_bowl.xml");

@@ -1,12 +1,117 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 
 #include "kcbp/contacts.h"
+#include "kcbp/gjk.h"
 
 namespace kcbp {
+namespace {
+
+// The contact groups' clearing vectors n_g / d_g (clearing_contact), for GJK against the origin.
+struct ClearingVectors {
+  const std::vector<glm::dvec3>* v;
+  glm::dvec3 support(const glm::dvec3& dir, uint32_t& out_index) const {
+    out_index = 0;
+    double best = -INFINITY;
+    for (uint32_t i = 0; i < v->size(); ++i)
+      if (const double d = glm::dot((*v)[i], dir); d > best) best = d, out_index = i;
+    return (*v)[out_index];
+  }
+};
+
+struct Origin {
+  glm::dvec3 support(const glm::dvec3&, uint32_t& out_index) const { return out_index = 0, glm::dvec3(0.0); }
+};
+
+// One contact for all of them, where MuJoCo takes one per pair (a sphere or an ellipsoid against a
+// mesh; every pair with multiccd off). The deepest candidate alone pushes along its own normal
+// at its own point: a ball cradled by a ring (a torus hole) or a groove is pushed sideways by
+// whichever side is deepest, jumps from side to side each step and sinks (a sphere in the
+// ball_torus scene rested 6.6 mm below the geometric answer, rocking at 0.2 rad/s). Instead:
+//   groups  candidates sharing a patch and a normal (a mesh pair's patch; one triangle of a
+//           primitive pair) act as one: their deepest depth, at their centre of pressure (the
+//           depth-weighted mean position, so a whole ring pushing up acts on its axis);
+//   normal  the smallest translation along a single direction that clears every group,
+//   dist    linearised: t n clears group g (depth d_g, normal n_g) when t (n . n_g) >= d_g, and the
+//           smallest such t over unit n is 1 / |w| at the point w of the convex hull of the
+//           vectors n_g / d_g nearest the origin (GJK finds it, and the few groups spanning it);
+//   pos     w's barycentric mix of the spanning groups' positions: for a sphere, on the line
+//           through its centre along n where those groups are equally deep (a ball centred on
+//           a ring), so the contact adds no torque there.
+// Where the deepest group's own translation clears the others (a convex contact) the answer is
+// that group: the deepest candidate, as before, at its group's centre of pressure (a primitive's
+// triangle: the candidate itself; a box face on a mesh face: the face's middle, not a corner). Returns false where no single direction clears them (pressed from
+// opposite sides) or it would take over 4 times the deepest depth: the caller keeps the deepest.
+bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepest, double tolerance, Contact& out) {
+  const Contact& d0 = cands[deepest].contact;
+  if (!(d0.dist < 0)) return false;  // nothing penetrates: the nearest is the answer
+  // First the common case in one pass, with no allocation: the deepest candidate's translation
+  // clears every other candidate, hence every group (a group is as deep as its deepest member).
+  {
+    bool cleared = true;
+    double weight = 0;
+    glm::dvec3 pos(0.0);
+    for (const ContactCandidate& c : cands) {
+      if (!(c.contact.dist < 0)) continue;
+      const double d = -c.contact.dist;
+      cleared = cleared && d <= -d0.dist * glm::dot(c.contact.normal, d0.normal) + tolerance;
+      if (c.patch == cands[deepest].patch && c.contact.normal == d0.normal) weight += d, pos += c.contact.pos * d;
+    }
+    if (cleared) {
+      out = d0;
+      out.pos = pos / weight;  // weight >= -d0.dist > 0
+      return true;
+    }
+  }
+  struct Group {
+    const ContactCandidate* first;
+    double depth = 0, weight = 0;
+    glm::dvec3 pos{0.0};
+  };
+  // Sorted by patch and normal, a group's members are adjacent (a primitive pair has hundreds of
+  // groups: no search among them).
+  std::vector<uint32_t> by_group;
+  for (uint32_t i = 0; i < cands.size(); ++i)
+    if (cands[i].contact.dist < 0) by_group.push_back(i);
+  auto key = [&](uint32_t i) {
+    const glm::dvec3& n = cands[i].contact.normal;
+    return std::make_tuple(cands[i].patch, n.x, n.y, n.z);
+  };
+  std::sort(by_group.begin(), by_group.end(), [&](uint32_t i, uint32_t j) { return key(i) < key(j) || (key(i) == key(j) && i < j); });
+  std::vector<Group> groups;
+  int deepest_group = -1;
+  for (size_t k = 0; k < by_group.size(); ++k) {
+    const uint32_t i = by_group[k];
+    if (k == 0 || key(i) != key(by_group[k - 1])) groups.push_back(Group{&cands[i]});
+    Group& G = groups.back();
+    const double d = -cands[i].contact.dist;
+    G.depth = std::max(G.depth, d), G.weight += d, G.pos += cands[i].contact.pos * d;
+    if (i == deepest) deepest_group = static_cast<int>(groups.size() - 1);
+  }
+  for (Group& g : groups) g.pos /= g.weight;  // weight > 0: every member penetrates
+  const Group& g0 = groups[deepest_group];    // `deepest` penetrates, so it joined a group
+  std::vector<glm::dvec3> v;
+  for (const Group& g : groups) v.push_back(g.first->contact.normal / g.depth);
+  out = d0;
+  GjkInput in;
+  in.initial_direction = d0.normal / g0.depth;
+  in.separation = INFINITY;  // the distance itself, not a bound
+  in.tolerance = 1e-12 / g0.depth;
+  const GjkOutput g = gjk(ClearingVectors{&v}, Origin{}, in);
+  const double w = g.distance;
+  if (g.status != GjkStatus::kNear || g.simplex_size < 1 || !(w * 4 * g0.depth > 1)) return false;
+  out.normal = g.point_a / w;
+  out.dist = -1 / w;
+  out.pos = glm::dvec3(0.0);
+  for (int k = 0; k < g.simplex_size; ++k) out.pos += groups[g.simplex_index_a[k]].pos * g.simplex_lambda[k];
+  return true;
+}
+
+}  // namespace
 
 void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contacts, double spacing,
                      std::vector<Contact>& out) {
@@ -23,6 +128,13 @@ void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contact
     return a.pos.z < b.pos.z;
   };
   std::sort(order.begin(), order.end(), deeper);
+  if (max_contacts == 1) {
+    Contact c;
+    if (clearing_contact(cands, order[0], spacing, c)) {
+      out.push_back(c);
+      return;
+    }
+  }
   std::vector<uint32_t> kept;
   std::vector<char> used(cands.size(), 0);
   // 1. The deepest of each patch, deepest patches first. Depths within `tie` of the deepest count

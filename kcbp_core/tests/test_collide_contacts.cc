@@ -140,6 +140,67 @@ TEST(Contacts, DepthChangesContinuouslyWithPose) {
   }
 }
 
+// Where the cap is one contact (MuJoCo's for a sphere or an ellipsoid against a mesh), that one
+// is the smallest translation along a single direction that clears the whole set: a ball sunk
+// into a torus hole is pushed up the axis by the axial distance, not sideways by its deepest point.
+TEST(Contacts, OneContactCapClearsARingAlongItsAxis) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 96, 48), {});
+  const auto ball = build_mesh_bvh(test::icosphere(4, 0.7), {});
+  const Primitive sphere{PrimitiveType::kSphere, {0.7, 0, 0}};
+  CollideOptions one;
+  one.max_contacts = 1;
+  // Centre on the axis at height h: the surfaces overlap by 1.1 - sqrt(1 + h^2) along the tube's
+  // radius, which is at angle acos(h / sqrt(1 + h^2)) to the axis; the axial translation that
+  // clears that overlap, linearised, is the overlap over the cosine (0.062 here, against 0.023).
+  const double h = 0.4, overlap = 1.1 - std::sqrt(1 + h * h), axial = overlap * std::sqrt(1 + h * h) / h;
+  for (bool mesh : {false, true}) {
+    SCOPED_TRACE(mesh ? "ball mesh" : "sphere primitive");
+    CollideResult r;
+    auto query = [&](glm::dvec3 where) {
+      return mesh ? collide(*torus, Pose{}, *ball, at(where), one, r) : collide(*torus, Pose{}, sphere, at(where), one, r);
+    };
+    ASSERT_EQ(query({0, 0, h}), 1);
+    const Contact& c = r.contacts[0];
+    EXPECT_GT(c.normal.z, std::cos(1 * kDeg));  // from the torus to the ball: up the axis
+    EXPECT_NEAR(-c.dist, axial, 0.005);         // the meshes' chordal errors, over the cosine
+    // At the ring's centre of pressure, not on the ring (radius 0.63): the primitive's contact on
+    // the axis; the mesh pair's from the rays its one ring-shaped patch casts, not spread evenly.
+    EXPECT_LT(std::hypot(c.pos.x, c.pos.y), mesh ? 0.25 : 0.01);
+    if (mesh) continue;  // its patch has one normal, the lens's thinnest direction (known limit)
+    // Off the axis towards +x the +x side is deeper: the contact pushes back towards the axis.
+    ASSERT_EQ(query({0.02, 0, h}), 1);
+    EXPECT_LT(r.contacts[0].normal.x, -0.01);
+    EXPECT_GT(r.contacts[0].normal.z, 0.9);
+  }
+}
+
+// On a convex contact the deepest candidate's own translation clears the rest: the one contact
+// has that candidate's depth and normal, as with a larger cap, and for a primitive its point too
+// (a mesh pair's patch acts at its centre of pressure instead).
+TEST(Contacts, OneContactCapOnAConvexContactIsTheDeepest) {
+  const auto box = build_mesh_bvh(test::box({1, 1, 1}, 4), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.5), {});
+  const Primitive sphere{PrimitiveType::kSphere, {0.5, 0, 0}};
+  CollideOptions one, four;
+  one.max_contacts = 1;
+  for (const glm::dvec3& where : {glm::dvec3(0.1, 0.2, 1.45), glm::dvec3(0.9, 0.9, 1.4), glm::dvec3(1.3, 0.3, 1.3)}) {
+    for (bool mesh : {false, true}) {
+      CollideResult r1, r4;
+      if (mesh) {
+        collide(*box, Pose{}, *ball, at(where), one, r1), collide(*box, Pose{}, *ball, at(where), four, r4);
+      } else {
+        collide(*box, Pose{}, sphere, at(where), one, r1), collide(*box, Pose{}, sphere, at(where), four, r4);
+      }
+      ASSERT_EQ(r1.contacts.size(), 1u);
+      ASSERT_FALSE(r4.contacts.empty());
+      EXPECT_EQ(r1.contacts[0].dist, r4.contacts[0].dist) << (mesh ? "mesh " : "sphere ") << where.x;
+      EXPECT_EQ(r1.contacts[0].normal, r4.contacts[0].normal);
+      if (!mesh) EXPECT_EQ(r1.contacts[0].pos, r4.contacts[0].pos);
+      else EXPECT_LT(glm::length(r1.contacts[0].pos - r4.contacts[0].pos), std::sqrt(2 * 0.5 * -r4.contacts[0].dist));  // in the cap
+    }
+  }
+}
+
 // Cavities: contact only where the surfaces meet, never where only the hulls would.
 TEST(Cavities, SphereInsideBowlTouchesNothingUntilItReachesTheWall) {
   const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.85, 16, 32), {});

@@ -1,6 +1,7 @@
 // Contact candidates and their reduction to MuJoCo's cap (after Bullet's and Jolt's manifold
 // reduction): keep the deepest contact of every patch, then add the candidate farthest from
-// those kept until the cap is reached, so that the kept set spans the contact area.
+// those kept until the cap is reached, so that the kept set spans the contact area. With a cap of
+// one, the contact that clears the whole set along one direction instead (contact_reduce.cc).
 #pragma once
 #include <vector>
 

@@ -40,6 +40,11 @@ struct GjkOutput {
   double distance = 0.0;     // |v| at exit: an upper bound on the distance (0 on overlap)
   glm::dvec3 point_a{0.0}, point_b{0.0};  // query frame; closest points when kNear / converged
   int iterations = 0;
+  // The final simplex: point_a = sum of lambda[i] times A's support point index_a[i] (for
+  // polytopes; ~0u for smooth sets). Empty when the origin was found inside a tetrahedron.
+  int simplex_size = 0;
+  uint32_t simplex_index_a[4] = {0, 0, 0, 0};
+  double simplex_lambda[4] = {0, 0, 0, 0};
 };
 
 namespace gjk_detail {
@@ -141,6 +146,8 @@ GjkOutput gjk(const A& shape_a, const B& shape_b, const GjkInput& in) {
   auto finish_points = [&] {
     out.point_a = out.point_b = glm::dvec3(0.0);
     for (int i = 0; i < n; ++i) out.point_a += s[i].a * lambda[i], out.point_b += s[i].b * lambda[i];
+    out.simplex_size = n;
+    for (int i = 0; i < n; ++i) out.simplex_index_a[i] = static_cast<uint32_t>(s[i].index >> 32), out.simplex_lambda[i] = lambda[i];
   };
   for (out.iterations = 1; out.iterations <= in.max_iterations; ++out.iterations) {
     Vertex w;
