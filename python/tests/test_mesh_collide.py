@@ -176,3 +176,18 @@ def test_one_cache_shared_by_threads_stays_correct():
     for t in threads:
         t.join()
     assert not errors
+
+
+def test_one_contact_seats_a_sphere_on_the_ring_along_its_axis():
+    """With max_contacts=1 (MuJoCo's cap for a sphere against a mesh) the one contact clears the
+    whole ring: up the torus's axis, about the axial sink over the contact's cosine, on the axis;
+    the deepest point alone pointed along one tube radius, 56 degrees off the axis."""
+    ring, _, seat = _ring_and_ball()
+    sink = 0.001
+    c = kcbp.collide(ring, None, kcbp.Primitive("sphere", [0.08]), ([seat - sink, 0, 0], [1, 0, 0, 0]), max_contacts=1)
+    assert len(c) == 1
+    assert c.normal[0][0] > np.cos(np.radians(1))
+    assert np.hypot(c.pos[0][1], c.pos[0][2]) < 1e-3
+    # Radial overlap over the cosine of the tube radius to the axis (0.0663 / 0.12): close to the
+    # axial sink itself, less what the torus's 48 x 48 facets leave out.
+    assert 0.5 * sink < -c.dist[0] < 1.2 * sink
