@@ -11,22 +11,6 @@
 namespace kcbp {
 namespace {
 
-// The contact groups' clearing vectors n_g / d_g (clearing_contact), for GJK against the origin.
-struct ClearingVectors {
-  const std::vector<glm::dvec3>* v;
-  glm::dvec3 support(const glm::dvec3& dir, uint32_t& out_index) const {
-    out_index = 0;
-    double best = -INFINITY;
-    for (uint32_t i = 0; i < v->size(); ++i)
-      if (const double d = glm::dot((*v)[i], dir); d > best) best = d, out_index = i;
-    return (*v)[out_index];
-  }
-};
-
-struct Origin {
-  glm::dvec3 support(const glm::dvec3&, uint32_t& out_index) const { return out_index = 0, glm::dvec3(0.0); }
-};
-
 // One contact for all of them, where MuJoCo takes one per pair (a sphere or an ellipsoid against a
 // mesh; every pair with multiccd off). The deepest candidate alone pushes along its own normal
 // at its own point: a ball cradled by a ring (a torus hole) or a groove is pushed sideways by
@@ -44,8 +28,9 @@ struct Origin {
 //           a ring), so the contact adds no torque there.
 // Where the deepest group's own translation clears the others (a convex contact) the answer is
 // that group: the deepest candidate, as before, at its group's centre of pressure (a primitive's
-// triangle: the candidate itself; a box face on a mesh face: the face's middle, not a corner). Returns false where no single direction clears them (pressed from
-// opposite sides) or it would take over 4 times the deepest depth: the caller keeps the deepest.
+// triangle: the candidate itself; a box face on a mesh face: the face's middle, not a corner).
+// Returns false where no single direction clears them (pressed from opposite sides) or it would
+// take over 4 times the deepest depth: the caller keeps the deepest.
 bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepest, double tolerance, Contact& out) {
   const Contact& d0 = cands[deepest].contact;
   if (!(d0.dist < 0)) return false;  // nothing penetrates: the nearest is the answer
@@ -94,16 +79,16 @@ bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepe
   }
   for (Group& g : groups) g.pos /= g.weight;  // weight > 0: every member penetrates
   const Group& g0 = groups[deepest_group];    // `deepest` penetrates, so it joined a group
-  std::vector<glm::dvec3> v;
+  std::vector<glm::dvec3> v;  // the groups' clearing vectors
   for (const Group& g : groups) v.push_back(g.first->contact.normal / g.depth);
-  out = d0;
   GjkInput in;
   in.initial_direction = d0.normal / g0.depth;
   in.separation = INFINITY;  // the distance itself, not a bound
   in.tolerance = 1e-12 / g0.depth;
-  const GjkOutput g = gjk(ClearingVectors{&v}, Origin{}, in);
+  const GjkOutput g = gjk(PointSetSupport<glm::dvec3>{v.data(), static_cast<uint32_t>(v.size())}, OriginSupport{}, in);
   const double w = g.distance;
   if (g.status != GjkStatus::kNear || g.simplex_size < 1 || !(w * 4 * g0.depth > 1)) return false;
+  out = d0;
   out.normal = g.point_a / w;
   out.dist = -1 / w;
   out.pos = glm::dvec3(0.0);

@@ -18,22 +18,31 @@ namespace kcbp {
 
 constexpr uint32_t kSmoothIndex = 0xfffffffeu;  // a support point with no discrete identity
 
-// The convex hull of n float points, by brute force: for the 6 to 100 points of a BVH node this
-// beats hill climbing (no adjacency walk, no plateau handling, one branch-free loop).
-struct PointsSupport {
-  const glm::vec3* points = nullptr;  // (n)
-  uint32_t n = 0;                     // >= 1
+// The convex hull of n points, by brute force, in the points' own precision: for the 6 to 100
+// float points of a BVH node this beats hill climbing (no adjacency walk, no plateau handling,
+// one branch-free loop).
+template <class Point>  // glm::vec3 or glm::dvec3
+struct PointSetSupport {
+  const Point* points = nullptr;  // (n)
+  uint32_t n = 0;                 // >= 1
   glm::dvec3 support(const glm::dvec3& dir, uint32_t& out_index) const {
-    const float dx = static_cast<float>(dir.x), dy = static_cast<float>(dir.y), dz = static_cast<float>(dir.z);
-    float best = -std::numeric_limits<float>::infinity();
+    using S = typename Point::value_type;
+    const S dx = static_cast<S>(dir.x), dy = static_cast<S>(dir.y), dz = static_cast<S>(dir.z);
+    S best = -std::numeric_limits<S>::infinity();
     uint32_t bi = 0;
     for (uint32_t i = 0; i < n; ++i) {
-      const float v = points[i].x * dx + points[i].y * dy + points[i].z * dz;
+      const S v = points[i].x * dx + points[i].y * dy + points[i].z * dz;
       if (v > best) best = v, bi = i;
     }
     out_index = bi;
     return glm::dvec3(points[bi]);
   }
+};
+using PointsSupport = PointSetSupport<glm::vec3>;  // a BVH node's vertices
+
+// The origin alone (GJK then finds the point of the other set nearest the origin).
+struct OriginSupport {
+  glm::dvec3 support(const glm::dvec3&, uint32_t& out_index) const { return out_index = 0, glm::dvec3(0.0); }
 };
 
 // A triangle (or any 3 points) in double.
