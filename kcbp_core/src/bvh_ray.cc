@@ -1,4 +1,4 @@
-// Ray casts on a MeshBvh: node spheres, then node boxes, then the node's k-CBP slabs, then triangles.
+// Ray casts on a MeshBvh: node spheres, then node boxes, then triangles.
 #include <algorithm>
 #include <cmath>
 
@@ -10,22 +10,15 @@
 namespace kcbp::detail {
 namespace {
 
-// What every node test of one ray shares: its direction's (RayDirection) and the normals' dot
-// products with o, so a node costs k subtractions and multiplications instead of 2k dot products
-// and k divisions (measured: divisions were most of a ray's node tests).
-struct RayPlanes {
-  const RayDirection& dir;
-  double on[1024];  // n_j . o
-  RayPlanes(const MeshBvh& m, const glm::dvec3& o, const RayDirection& dir) : dir(dir) {
-    for (int j = 0; j < dir.k; ++j) on[j] = glm::dot(m.normals[j], o);
-  }
-};
-
-// The ray's parameter interval inside node i's k-CBP, clipped to [0, t_max]; false when empty.
-// *out_entry gets where the ray enters it.
-bool ray_node(const MeshBvh& m, uint32_t i, const glm::dvec3& o, double t_max, const RayPlanes& rp, double* out_entry) {
+// The ray's parameter interval inside node i, clipped to [0, t_max]; false when empty.
+// *out_entry gets where the ray enters it. The node's sphere, then its box, and not its k-CBP
+// slabs: they cost k multiply-adds a node where the box costs three, and culled too few more
+// nodes to pay (measured: a ring contact's rays start next to their hit; without the slab test
+// the ball_torus step took 7% less time and bowl_stack's 6% less, deep overlaps 2-5% less,
+// the same hits).
+bool ray_node(const MeshBvh& m, uint32_t i, const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& inv_d,
+              double t_max, double* out_entry) {
   const BvhNode& n = m.nodes[i];
-  const glm::dvec3& d = rp.dir.d;
   // Sphere first: |o + t d - c|^2 <= r^2 for some t in [0, t_max] (d unit).
   const glm::dvec3 oc = o - glm::dvec3(n.center);
   const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - double(n.radius) * n.radius;
@@ -42,18 +35,9 @@ bool ray_node(const MeshBvh& m, uint32_t i, const glm::dvec3& o, double t_max, c
       if (std::abs(oc[a]) > e) return false;
       continue;
     }
-    double t0 = (-e - oc[a]) * rp.dir.inv_d[a], t1 = (e - oc[a]) * rp.dir.inv_d[a];  // e holds the slop that covers the rounding
+    double t0 = (-e - oc[a]) * inv_d[a], t1 = (e - oc[a]) * inv_d[a];  // e holds the slop that covers the rounding
     if (t0 > t1) std::swap(t0, t1);
     lo = std::max(lo, t0), hi = std::min(hi, t1);
-    if (lo > hi) return false;
-  }
-  const float* off = m.node_offsets(i);
-  for (int j = 0, k = rp.dir.k; j < k; ++j) {
-    // The product's rounding (half an ulp of t) is far inside the slop already added to num.
-    const double den = rp.dir.dn[j], num = double(off[j]) + m.cull_slop - rp.on[j];
-    if (den > 0) hi = std::min(hi, num * rp.dir.inv_dn[j]);
-    else if (den < 0) lo = std::max(lo, num * rp.dir.inv_dn[j]);
-    else if (num < 0) return false;  // parallel and outside
     if (lo > hi) return false;
   }
   *out_entry = lo;
@@ -62,16 +46,9 @@ bool ray_node(const MeshBvh& m, uint32_t i, const glm::dvec3& o, double t_max, c
 
 }  // namespace
 
-RayDirection::RayDirection(const MeshBvh& m, const glm::dvec3& dir) : d(dir), k(m.k()) {
+double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, double t_max, int32_t* out_triangle) {
+  glm::dvec3 inv_d(0.0);
   for (int a = 0; a < 3; ++a) inv_d[a] = d[a] != 0 ? 1.0 / d[a] : 0.0;  // d != 0 guards
-  for (int j = 0; j < k; ++j) {
-    dn[j] = glm::dot(m.normals[j], d);
-    inv_dn[j] = dn[j] != 0 ? 1.0 / dn[j] : 0.0;  // dn != 0 guards
-  }
-}
-
-double ray_cast(const MeshBvh& m, const glm::dvec3& o, const RayDirection& dir, double t_max, int32_t* out_triangle) {
-  const glm::dvec3& d = dir.d;
   // Nearest child first, each pending node with its entry parameter: once a hit shortens the
   // ray, farther nodes pop and drop without a test (measured: most of a ray's node tests went
   // to subtrees behind the first hit; the contact rays start next to it).
@@ -79,9 +56,8 @@ double ray_cast(const MeshBvh& m, const glm::dvec3& o, const RayDirection& dir, 
   Pending stack[130];  // depth <= 64 (build's maxDepth): at most one pending sibling per level
   int top = 0;
   double best = -1, limit = t_max;
-  const RayPlanes rp(m, o, dir);
   double entry = 0;
-  if (!ray_node(m, 0, o, limit, rp, &entry)) return best;
+  if (!ray_node(m, 0, o, d, inv_d, limit, &entry)) return best;
   stack[top++] = {0, entry};
   while (top > 0) {
     const Pending p = stack[--top];
@@ -100,7 +76,7 @@ double ray_cast(const MeshBvh& m, const glm::dvec3& o, const RayDirection& dir, 
     Pending hit[2];
     int nhit = 0;
     for (uint32_t c : n.child)
-      if (c != kInvalidNode && ray_node(m, c, o, limit, rp, &entry)) hit[nhit++] = {c, entry};
+      if (c != kInvalidNode && ray_node(m, c, o, d, inv_d, limit, &entry)) hit[nhit++] = {c, entry};
     if (nhit == 2 && hit[0].entry < hit[1].entry) std::swap(hit[0], hit[1]);  // the nearer pops first
     for (int c = 0; c < nhit; ++c) {
       if (top >= 130) throw InputError("ray_cast: BVH deeper than the traversal stack");  // unreachable for maxDepth 64

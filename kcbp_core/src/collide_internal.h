@@ -42,19 +42,9 @@ struct NearPair {
   double dist;
 };
 
-// What every ray of one direction d (mesh frame, unit) shares on one mesh: the mesh normals' dot
-// products with d and their reciprocals (0 where parallel), and d's (0 where d is 0). A patch's
-// rays all run along its normal, so the k divisions are made once per side, not once per ray.
-struct RayDirection {
-  glm::dvec3 d, inv_d{0.0};
-  int k;
-  double dn[1024], inv_dn[1024];  // k <= 1024
-  RayDirection(const MeshBvh& m, const glm::dvec3& d);
-};
-
-// First hit of the ray o + t d (mesh frame), 0 <= t <= t_max, with the mesh's surface; negative
+// First hit of the ray o + t d (mesh frame, d unit), 0 <= t <= t_max, with the mesh's surface; negative
 // when none. out_triangle gets the triangle hit.
-double ray_cast(const MeshBvh& m, const glm::dvec3& o, const RayDirection& d, double t_max, int32_t* out_triangle = nullptr);
+double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, double t_max, int32_t* out_triangle = nullptr);
 
 // Contact candidates (A frame) from the intersecting pairs of a mesh-mesh query.
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,

@@ -267,10 +267,10 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     key.clear();
     for (const auto& v : in_a) key.push_back(glm::dot(n, v.second) - cmin);
     pick(in_a, key, sc.picking);
-    const RayDirection exit_a(a, n), exit_b(b, rt * -n);
+    const glm::dvec3 exit_b = rt * -n;
     for (const auto& v : in_b) {  // B's vertex inside A: exit A along +n
       int32_t hit = -1;
-      const double t = ray_cast(a, v.second, exit_a, reach + std::max(0.0, cmax - glm::dot(n, v.second)), &hit);
+      const double t = ray_cast(a, v.second, n, reach + std::max(0.0, cmax - glm::dot(n, v.second)), &hit);
       if (t < 0) continue;
       ContactCandidate c;
       c.contact.pos = v.second + n * (0.5 * t);
