@@ -26,20 +26,29 @@ inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3&
 }
 
 // The skin of a new list from the motion per query and the size of the smaller shape: a
-// thousandth of that size (a resting pair keeps its list for good), or three times the motion
+// thousandth of that size (a resting pair keeps its list for good; kMinSkinApart for one apart), or three times the motion
 // per query (a moving pair makes a new list every few queries instead of every query); 0, no
 // list at all, beyond kMaxSkin of the size: a pair that fast lists nearly everything it may meet,
 // and making and re-testing that list costs more than plain queries.
 // Measured (kcbp_bench_scenes, step kcbp/hull at kMinSkin 1e-3 / 3e-4 / 1e-4): ball_torus 28 / 28
 // / 31, bowl_stack 16 / 17 / 22, nut_bolt 142 / 133 / 134, peg_in_hole 1.6 / 1.4 / 1.6.
 constexpr double kMinSkin = 1e-3;
+// Twice that for a pair the last query found apart: its certificate of separation is capped by
+// the list's skin less the motion since (pairs outside the list are proven only that far), so a
+// pair hovering near contact re-proved it from its list every few queries. Measured (step, us,
+// settled / first 250 steps, apart skin 1e-3 / 2e-3 / 3e-3 / 5e-3 of the size): peg_in_hole, its
+// peg micrometres off the hole's wall, 18.7 / 8.8 / 8.3 / 24.1 and 71.9 / 68.6 / 74.9 / 84.8 (at
+// over 4x a resting pair's, kOversizedSkin remakes the list each time the pair touches); the other
+// scenes within noise.
+constexpr double kMinSkinApart = 2e-3;
 // kMaxSkin measured on the first 250 steps (falling into contact) at 0.05 / 0.01: peg_in_hole
 // 133 / 72 us a step (78 without lists), bowl_stack 508 / 440 (1166), ball_torus 156 / 152 (230);
 // the settled steps after them do not change.
 constexpr double kMaxSkin = 0.01;
-inline double skin_for(double size, double motion_per_query) {
-  const double s = std::max(kMinSkin * size, 3 * motion_per_query);
-  if (!std::isfinite(s)) return kMinSkin * size;
+inline double skin_for(double size, double motion_per_query, bool apart) {
+  const double least = (apart ? kMinSkinApart : kMinSkin) * size;
+  const double s = std::max(least, 3 * motion_per_query);
+  if (!std::isfinite(s)) return least;
   return s <= kMaxSkin * size ? s : 0.0;
 }
 
@@ -67,7 +76,7 @@ inline CacheUse use_cache(CandidateCache& cache, bool this_pair, double reach, d
   const bool same = this_pair && cache.valid;
   const double motion = same ? motion_bound(reach, cache.rotation, cache.translation, r, t) : 0.0;
   const double step = this_pair && cache.tracked ? motion_bound(reach, cache.last_rotation, cache.last_translation, r, t) : 0.0;
-  const double skin = skin_for(size, step);
+  const double skin = skin_for(size, step, cache.apart);
   cache.last_rotation = r, cache.last_translation = t, cache.tracked = true;
   if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion, cache.skin >= kLastingQueries * step};
   cache.clear();
