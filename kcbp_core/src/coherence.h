@@ -13,16 +13,35 @@
 
 namespace kcbp::detail {
 
+// How far from rotation matrix r is: |r^T r - I|_F, which bounds r's spectral distance to the
+// nearest orthogonal matrix (its singular values s satisfy |s - 1| <= |s^2 - 1|).
+inline double rotation_error(const glm::dmat3& r) {
+  double e2 = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double g = glm::dot(r[i], r[j]) - (i == j ? 1.0 : 0.0);
+      e2 += g * g;
+    }
+  return std::sqrt(e2);
+}
+
 // How far B's points have moved relative to A from one relative pose to another: for every x
-// of B with |x| <= reach, |(R1 - R0) x + (t1 - t0)| <= |R1 - R0|_F reach + |t1 - t0|. NaN for a
-// NaN pose (then no comparison holds).
+// of B with |x| <= reach, |(R1 - R0) x + (t1 - t0)| <= s reach + |t1 - t0|, s the largest
+// singular value of R1 - R0. For two rotations s = |R1 - R0|_F / sqrt(2) (R0^T R1 turns by some
+// angle a about some axis, and R1 - R0 has singular values 2 sin(a/2), 2 sin(a/2) and 0), where
+// the Frobenius norm alone overstated a rotation's motion by sqrt(2) and so remade lists and
+// certificates early (measured: bowl_stack's lists were remade for rotations mostly). Poses are
+// rotations to rounding, or to is_rotation's 1e-6: within e0, e1 (rotation_error) of exact ones
+// Q0, Q1, so s <= |Q1 - Q0|_F / sqrt(2) + e0 + e1 <= |R1 - R0|_F / sqrt(2) + (1 + sqrt(3/2)) (e0 + e1).
+// NaN for a NaN pose (then no comparison holds).
 inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3& t0, const glm::dmat3& r1, const glm::dvec3& t1) {
   double r2 = 0;
   for (int c = 0; c < 3; ++c) {
     const glm::dvec3 dc = r1[c] - r0[c];
     r2 += glm::dot(dc, dc);
   }
-  return std::sqrt(r2) * reach + glm::length(t1 - t0);
+  const double s = std::sqrt(r2 * 0.5) + 2.25 * (rotation_error(r0) + rotation_error(r1));
+  return s * reach + glm::length(t1 - t0);
 }
 
 // The skin of a new list from the motion per query and the size of the smaller shape: a
@@ -33,22 +52,13 @@ inline double motion_bound(double reach, const glm::dmat3& r0, const glm::dvec3&
 // Measured (kcbp_bench_scenes, step kcbp/hull at kMinSkin 1e-3 / 3e-4 / 1e-4): ball_torus 28 / 28
 // / 31, bowl_stack 16 / 17 / 22, nut_bolt 142 / 133 / 134, peg_in_hole 1.6 / 1.4 / 1.6.
 constexpr double kMinSkin = 1e-3;
-// Twice that for a pair the last query found apart: its certificate of separation is capped by
-// the list's skin less the motion since (pairs outside the list are proven only that far), so a
-// pair hovering near contact re-proved it from its list every few queries. Measured (step, us,
-// settled / first 250 steps, apart skin 1e-3 / 2e-3 / 3e-3 / 5e-3 of the size): peg_in_hole, its
-// peg micrometres off the hole's wall, 18.7 / 8.8 / 8.3 / 24.1 and 71.9 / 68.6 / 74.9 / 84.8 (at
-// over 4x a resting pair's, kOversizedSkin remakes the list each time the pair touches); the other
-// scenes within noise.
-constexpr double kMinSkinApart = 2e-3;
 // kMaxSkin measured on the first 250 steps (falling into contact) at 0.05 / 0.01: peg_in_hole
 // 133 / 72 us a step (78 without lists), bowl_stack 508 / 440 (1166), ball_torus 156 / 152 (230);
 // the settled steps after them do not change.
 constexpr double kMaxSkin = 0.01;
-inline double skin_for(double size, double motion_per_query, bool apart) {
-  const double least = (apart ? kMinSkinApart : kMinSkin) * size;
-  const double s = std::max(least, 3 * motion_per_query);
-  if (!std::isfinite(s)) return least;
+inline double skin_for(double size, double motion_per_query) {
+  const double s = std::max(kMinSkin * size, 3 * motion_per_query);
+  if (!std::isfinite(s)) return kMinSkin * size;
   return s <= kMaxSkin * size ? s : 0.0;
 }
 
@@ -76,7 +86,7 @@ inline CacheUse use_cache(CandidateCache& cache, bool this_pair, double reach, d
   const bool same = this_pair && cache.valid;
   const double motion = same ? motion_bound(reach, cache.rotation, cache.translation, r, t) : 0.0;
   const double step = this_pair && cache.tracked ? motion_bound(reach, cache.last_rotation, cache.last_translation, r, t) : 0.0;
-  const double skin = skin_for(size, step, cache.apart);
+  const double skin = skin_for(size, step);
   cache.last_rotation = r, cache.last_translation = t, cache.tracked = true;
   if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion, cache.skin >= kLastingQueries * step};
   cache.clear();

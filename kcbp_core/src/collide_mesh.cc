@@ -440,6 +440,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, b_in_a};
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
+  bool lasting_list = false;  // from a list that lasts kLastingQueries at the pair's pace
+  double list_motion = 0;     // from a list: the motion since it was made
   if (cache && !o.boolean_only) {
     const detail::CacheUse use =
         detail::use_cache(*cache, cache->a == &a && cache->b == &b && cache->margin == o.margin, reach_b,
@@ -449,6 +451,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       // (the float slop is inside sep), so now farther than margin + skin - motion; the
       // candidates bound themselves. A separated pair near contact so keeps its certificate.
       q.bound(o.margin + cache->skin - use.motion);
+      lasting_list = use.lasting, list_motion = use.motion;
       out.stats.from_candidate_cache = true;
       q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion, use.lasting);
     } else {
@@ -488,6 +491,15 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   if (cache && !o.boolean_only) {
     cache->apart = out.separation > o.margin;  // a certificate from this query, or none
     cache->apart_separation = out.separation, cache->apart_rotation = f.rotation, cache->apart_translation = f.translation;
+    // A slow pair apart (its list lasts kLastingQueries at its pace) whose list is old (it has
+    // moved over half the skin since) and whose proof came out under a quarter of the skin makes
+    // a new list when this certificate runs out: the list's bounds are its pairs' gaps when
+    // listed less all the motion since, so they prove less and less (measured: peg_in_hole's
+    // peg, hovering micrometres off the wall, re-proved a 2 um separation from an 800-test list
+    // every ~5 steps: 18.6 -> 8.2 us a step). A faster pair's new list would soon be as old: a
+    // ball drifting over the ring (SeparationFromTheListIsALowerBound) did 17-30% more tests with
+    // the rule. The answers are the same either way.
+    if (cache->apart && lasting_list && list_motion > 0.5 * cache->skin && out.separation < 0.25 * cache->skin) cache->valid = false;
   }
   return static_cast<int>(out.contacts.size());
 }

@@ -12,6 +12,7 @@
 #include "kcbp/bvh.h"
 #include "kcbp/collide.h"
 #include "kcbp/triangle_tests.h"
+#include "../src/coherence.h"
 #include "shapes.h"
 
 namespace kcbp {
@@ -22,6 +23,36 @@ Pose rotated(double angle, glm::dvec3 axis, glm::dvec3 t) {
   p.rotation = glm::dmat3(glm::rotate(glm::dmat4(1.0), angle, glm::normalize(axis)));
   p.translation = t;
   return p;
+}
+
+// The motion bound that lists and certificates rely on: no point within reach moves farther,
+// small and large turns, exact rotations and ones a few 1e-7 off orthonormal (is_rotation lets
+// 1e-6 through); and it is tight: the farthest-moving point (at right angles to the turn's axis)
+// moves within 1e-9 of it, where the Frobenius norm it replaced overstated turns by sqrt(2).
+TEST(MotionBound, HoldsForEveryPointAndIsTightForTurns) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  const double reach = 0.3;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const glm::dvec3 axis0(g(rng), g(rng), g(rng)), axis1(g(rng), g(rng), g(rng));
+    const double turn = trial % 2 ? 1e-4 * std::fabs(g(rng)) : std::fabs(g(rng));
+    glm::dmat3 r0 = rotated(g(rng), axis0, {}).rotation;
+    glm::dmat3 r1 = r0 * rotated(turn, axis1, {}).rotation;
+    const bool skewed = trial % 4 >= 2;
+    if (skewed)
+      for (int c = 0; c < 3; ++c) r1[c] += 3e-7 * glm::dvec3(g(rng), g(rng), g(rng));
+    const glm::dvec3 t0(g(rng), g(rng), g(rng)), t1 = t0 + 1e-3 * glm::dvec3(g(rng), g(rng), g(rng));
+    const double bound = detail::motion_bound(reach, r0, t0, r1, t1);
+    for (int k = 0; k < 50; ++k) {
+      const glm::dvec3 x = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng))) * reach;
+      ASSERT_LE(glm::length((r1 - r0) * x + (t1 - t0)), bound * (1 + 1e-12)) << "trial " << trial;
+    }
+    if (skewed) continue;
+    // A point at right angles to the turn's axis (r1 = r0 turn, so in B's frame): it moves 2 sin(turn/2) reach.
+    const glm::dvec3 u = glm::normalize(glm::cross(axis1, glm::dvec3(g(rng), g(rng), g(rng))));
+    const double farthest = glm::length((r1 - r0) * (u * reach));
+    EXPECT_NEAR(bound - glm::length(t1 - t0), farthest, 1e-9 * reach + 1e-12 * farthest) << "trial " << trial;
+  }
 }
 
 void expect_same(const CollideResult& plain, const CollideResult& cached, int step) {
