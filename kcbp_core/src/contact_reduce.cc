@@ -103,8 +103,6 @@ void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contact
   out.clear();
   if (cands.empty() || max_contacts < 1) return;
   // Deepest first; ties by position so the choice does not depend on traversal order.
-  std::vector<uint32_t> order(cands.size());
-  std::iota(order.begin(), order.end(), 0u);
   auto deeper = [&](uint32_t i, uint32_t j) {
     const Contact &a = cands[i].contact, &b = cands[j].contact;
     if (a.dist != b.dist) return a.dist < b.dist;
@@ -112,14 +110,19 @@ void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contact
     if (a.pos.y != b.pos.y) return a.pos.y < b.pos.y;
     return a.pos.z < b.pos.z;
   };
-  std::sort(order.begin(), order.end(), deeper);
-  if (max_contacts == 1) {
+  if (max_contacts == 1) {  // the deepest alone, in one pass: no sort
+    uint32_t deepest = 0;
+    for (uint32_t i = 1; i < cands.size(); ++i)
+      if (deeper(i, deepest)) deepest = i;
     Contact c;
-    if (clearing_contact(cands, order[0], spacing, c)) {
+    if (clearing_contact(cands, deepest, spacing, c)) {
       out.push_back(c);
       return;
     }
   }
+  std::vector<uint32_t> order(cands.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), deeper);
   std::vector<uint32_t> kept;
   std::vector<char> used(cands.size(), 0);
   // 1. The deepest of each patch, deepest patches first. Depths within `tie` of the deepest count
