@@ -67,7 +67,7 @@ TEST_F(CavityTest, BallInTorusNeverPassesThroughNorGainsEnergy) {
 
 // The ball of ball_torus.xml as a sphere primitive: a sphere-mesh pair, where MuJoCo takes one
 // contact, which must stand for the whole ring. With the deepest point alone the ball was pushed
-// from side to side: it rested 6.6 mm low, off the axis, rocking at 0.2 rad/s.
+// from side to side: it rested 6.6 mm low, rocking at up to 0.3 rad/s.
 TEST_F(CavityTest, SpherePrimitiveRestsInTorusHoleOnOneContact) {
   std::string xml = SceneText("ball_torus.xml"), error;
   const std::string mesh_ball = "type=\"mesh\" mesh=\"ball\"";

@@ -15,7 +15,7 @@ namespace {
 // mesh; every pair with multiccd off). The deepest candidate alone pushes along its own normal
 // at its own point: a ball cradled by a ring (a torus hole) or a groove is pushed sideways by
 // whichever side is deepest, jumps from side to side each step and sinks (a sphere in the
-// ball_torus scene rested 6.6 mm below the geometric answer, rocking at 0.2 rad/s). Instead:
+// ball_torus scene rested 6.6 mm below the geometric answer, rocking at up to 0.3 rad/s). Instead:
 //   groups  candidates sharing a patch and a normal (a mesh pair's patch; one triangle of a
 //           primitive pair) act as one: their deepest depth, at their centre of pressure (the
 //           depth-weighted mean position, so a whole ring pushing up acts on its axis);
