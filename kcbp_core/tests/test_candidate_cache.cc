@@ -158,6 +158,21 @@ TEST(CandidateCache, ZeroAreaTrianglesMatchThePlainQuery) {
   EXPECT_GT(hits, 30);
 }
 
+// One step of a pair hovering apart: the plain query, the cached one (checked equal to it) and
+// one with `wide`, a margin beyond the gap, whose deepest contact is the true distance.
+struct Hovering {
+  CollideResult plain, cached, truth;
+};
+Hovering hover(const MeshBvh& a, const MeshBvh& b, const Pose& pb, const CollideOptions& o, const CollideOptions& wide,
+               CandidateCache& cache, int step) {
+  Hovering h;
+  collide(a, Pose{}, b, pb, o, h.plain);
+  collide(a, Pose{}, b, pb, o, h.cached, &cache);
+  collide(a, Pose{}, b, pb, wide, h.truth);
+  expect_same(h.plain, h.cached, step);
+  return h;
+}
+
 // A ball hovering above the ring, farther than the skin and within it: every separation (from
 // the list or from a traversal that makes one) is at most the true distance (the deepest contact
 // of a query with a large margin), and queries from the list still prove one.
@@ -177,11 +192,8 @@ TEST(CandidateCache, SeparationFromTheListIsALowerBound) {
     for (int i = 0; i < 150; ++i) {
       t += 2e-5 * glm::dvec3(g(rng), g(rng), g(rng));
       const Pose pb = rotated(0.0005 * i, {1, 2, 3}, t);
-      CollideResult plain, cached, truth;
-      collide(*torus, Pose{}, *ball, pb, o, plain);
-      collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
-      collide(*torus, Pose{}, *ball, pb, wide, truth);
-      expect_same(plain, cached, i);
+      const Hovering h = hover(*torus, *ball, pb, o, wide, cache, i);
+      const CollideResult &plain = h.plain, &cached = h.cached, &truth = h.truth;
       ASSERT_TRUE(cached.contacts.empty());
       ASSERT_FALSE(truth.contacts.empty());
       EXPECT_LE(cached.separation, truth.contacts[0].dist) << "step " << i;
@@ -253,11 +265,8 @@ TEST(CandidateCache, ApartPairIsAnsweredFromItsCertificate) {
   for (int i = 0; i < 300; ++i) {
     t += 1e-5 * glm::dvec3(g(rng), g(rng), g(rng));
     const Pose pb = rotated(1e-5 * i, {1, 2, 3}, t);
-    CollideResult plain, cached, truth;
-    collide(*torus, Pose{}, *ball, pb, o, plain);
-    collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
-    collide(*torus, Pose{}, *ball, pb, wide, truth);
-    expect_same(plain, cached, i);
+    const Hovering h = hover(*torus, *ball, pb, o, wide, cache, i);
+    const CollideResult &cached = h.cached, &truth = h.truth;
     ASSERT_FALSE(truth.contacts.empty());
     EXPECT_GT(cached.separation, 0.0) << "step " << i;
     EXPECT_LE(cached.separation, truth.contacts[0].dist) << "step " << i;
