@@ -50,10 +50,17 @@ double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, doub
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
                             const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out);
 
+// Per intersecting pair (same index): its curve's length and B's face normal in A's frame, computed
+// once per query for the steps of penetration_candidates that each need them.
+struct PairGeometry {
+  std::vector<double> length;
+  std::vector<glm::dvec3> normal_b;
+};
+
 // The patch normal (A frame, from A to B): among `mean_normal` and the face normals of the patch's
 // cut triangles, the direction along which the lens points (the local intersection) are thinnest;
 // *out_width gets that thickness. See patch_normal.cc.
-glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>& pairs, const PairGeometry& geometry,
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens,
                               const glm::dvec3& mean_normal, double* out_width);
 

@@ -70,6 +70,7 @@ struct Scratch {
   std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
   std::vector<glm::dvec3> lens;
   std::vector<double> key;
+  PairGeometry geometry;
 };
 
 // Ascending order of distinct 32-bit keys in three counting passes of 11 bits (8 KiB of
@@ -96,6 +97,7 @@ void mark_cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs
 void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const MeshBvh& other,
                      const std::vector<IntersectPair>& pairs, const std::vector<uint32_t>& patch,
                      const Marks& cut, Scratch& sc, std::vector<std::pair<uint32_t, glm::dvec3>>& out) {
+  const std::vector<glm::dvec3>& normal_b = sc.geometry.normal_b;
   auto pos = [&](uint32_t v) { return b_side ? f.apply(m.vertices[v]) : m.vertices[v]; };
   // Votes of each seed: inside when on the inner side of every cut through its triangles.
   Marks& votes = sc.votes;
@@ -103,7 +105,7 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   sc.seeds.clear();
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
-    const glm::dvec3 n_other = b_side ? other.triangle_normals[p.ta] : f.rotation * other.triangle_normals[p.tb];
+    const glm::dvec3& n_other = b_side ? other.triangle_normals[p.ta] : normal_b[pi];
     for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) {
       const uint32_t w = m.weld[x];
       const uint32_t in = glm::dot(n_other, pos(w) - p.p) < 0 ? 1 : 0;
@@ -224,6 +226,11 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       patches[id_of[r]].push_back(i);
     }
   }
+  // Each pair's curve length and B's normal in A's frame, used by every step below.
+  PairGeometry& geometry = sc.geometry;
+  geometry.length.resize(np), geometry.normal_b.resize(np);
+  for (uint32_t i = 0; i < np; ++i)
+    geometry.length[i] = glm::length(pairs[i].q - pairs[i].p), geometry.normal_b[i] = f.rotation * b.triangle_normals[pairs[i].tb];
   mark_cut_vertices(a, pairs, false, sc.cut_a);
   mark_cut_vertices(b, pairs, true, sc.cut_b);
   const double scale = std::max(a.length_scale, b.length_scale);
@@ -237,8 +244,8 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     glm::dvec3 sum(0.0), sum_a(0.0), lo(INFINITY), hi(-INFINITY);
     for (uint32_t pi : patch) {
       const IntersectPair& p = pairs[pi];
-      const double w = glm::length(p.q - p.p) + 1e-9 * scale;  // a touching point still votes
-      const glm::dvec3 na = a.triangle_normals[p.ta], nb = f.rotation * b.triangle_normals[p.tb];
+      const double w = geometry.length[pi] + 1e-9 * scale;  // a touching point still votes
+      const glm::dvec3 &na = a.triangle_normals[p.ta], &nb = geometry.normal_b[pi];
       sum += (na - nb) * w, sum_a += na * w;
       lo = glm::min(lo, glm::min(p.p, p.q)), hi = glm::max(hi, glm::max(p.p, p.q));
     }
@@ -254,7 +261,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     for (const auto& v : in_b) lens.push_back(v.second);
     for (const auto& v : in_a) lens.push_back(v.second);
     double thickness = 0.0;
-    n = thinnest_direction(a, b, f, pairs, patch, lens, n, &thickness);
+    n = thinnest_direction(a, pairs, geometry, patch, lens, n, &thickness);
     double cmin = INFINITY, cmax = -INFINITY;
     for (uint32_t pi : patch)
       for (const glm::dvec3& c : {pairs[pi].p, pairs[pi].q}) cmin = std::min(cmin, glm::dot(n, c)), cmax = std::max(cmax, glm::dot(n, c));

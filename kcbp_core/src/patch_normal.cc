@@ -74,7 +74,7 @@ struct NormalScratch {
 
 }  // namespace
 
-glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>& pairs, const PairGeometry& geometry,
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens_in,
                               const glm::dvec3& fallback, double* out_width) {
   NormalScratch& scratch = thread_scratch<NormalScratch>();  // per thread: queries run concurrently
@@ -91,9 +91,8 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const MeshBvh& b, const Relative
   weighted.resize(2 * patch.size());
   uint32_t count = 0;
   for (uint32_t pi : patch) {
-    const IntersectPair& p = pairs[pi];
-    const double w = glm::length(p.q - p.p);
-    const glm::dvec3 na = a.triangle_normals[p.ta], nb = -(f.rotation * b.triangle_normals[p.tb]);
+    const double w = geometry.length[pi];
+    const glm::dvec3 &na = a.triangle_normals[pairs[pi].ta], nb = -geometry.normal_b[pi];
     if (na != glm::dvec3(0.0)) weighted[count] = {w, count, na}, ++count;
     if (nb != glm::dvec3(0.0)) weighted[count] = {w, count, nb}, ++count;
   }
