@@ -103,12 +103,16 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   Marks& votes = sc.votes;
   votes.clear(m.vertices.size());
   sc.seeds.clear();
+  const glm::dmat3 rt = glm::transpose(f.rotation);
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
-    const glm::dvec3& n_other = b_side ? other.triangle_normals[p.ta] : normal_b[pi];
+    // The cutting plane in this mesh's own frame (B's vertices then need no transform: one
+    // rotation per pair, not one per vertex).
+    const glm::dvec3 n_other = b_side ? rt * other.triangle_normals[p.ta] : normal_b[pi];
+    const glm::dvec3 on_plane = b_side ? f.apply_inverse(p.p) : p.p;
     for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) {
       const uint32_t w = m.weld[x];
-      const uint32_t in = glm::dot(n_other, pos(w) - p.p) < 0 ? 1 : 0;
+      const uint32_t in = glm::dot(n_other, m.vertices[w] - on_plane) < 0 ? 1 : 0;
       if (votes.insert(w)) votes.value[w] = in, sc.seeds.push_back(w);
       else votes.value[w] &= in;
     }

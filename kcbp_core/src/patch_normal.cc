@@ -70,6 +70,7 @@ struct Weighted {  // a candidate direction and the intersection curve length it
 struct NormalScratch {
   Lens lens;
   std::vector<Weighted> weighted;
+  std::vector<glm::dvec3> candidates;  // kept with its capacity: allocating it per patch was a third of this function's time
 };
 
 }  // namespace
@@ -98,7 +99,8 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>
   }
   weighted.resize(count);
   auto longer = [](const Weighted& x, const Weighted& y) { return x.w > y.w || (x.w == y.w && x.order < y.order); };
-  std::vector<glm::dvec3> candidates = {fallback};
+  std::vector<glm::dvec3>& candidates = scratch.candidates;
+  candidates.assign(1, fallback);
   size_t sorted = 0;
   for (size_t i = 0; i < weighted.size() && candidates.size() < kMaxCandidates; ++i) {
     if (i == sorted) {  // the next window of the order: select it (linear), then sort it
