@@ -1,10 +1,12 @@
 // Step time per scene with kcbp, with MuJoCo's hull collision, with MuJoCo's octree SDF
 // (type="sdf") and, where object_sim ships one, with the convex decomposition; and compile time
 // with and without kcbp, with MuJoCo's asset cache warm and cold. Prints one table and the
-// ratios the issue targets.
+// ratios the issue targets. set_change% is how often the contacts between objects (not the
+// floor's) changed from one step to the next after the timed steps: a resting scene's should be 0.
 //
 // usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -22,8 +24,37 @@ struct Timing {
   bool ok = false;
   double compile_ms = 0, step_us = 0;
   int ncon = 0;
+  double set_changes = 0;  // percent of steps after the timed ones whose contact set changed
   std::string error;
 };
+
+// The contacts between two geoms that are not planes (the floor's contacts are MuJoCo's own),
+// as positions.
+std::vector<std::array<double, 3>> ObjectContacts(const mjModel* m, const mjData* d) {
+  std::vector<std::array<double, 3>> out;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (m->geom_type[c.geom[0]] == mjGEOM_PLANE || m->geom_type[c.geom[1]] == mjGEOM_PLANE) continue;
+    out.push_back({c.pos[0], c.pos[1], c.pos[2]});
+  }
+  return out;
+}
+
+// Whether a step changed the contact set: another count, or a contact with none of the previous
+// step's within 0.1 mm. A resting object should keep its set (its contacts move with the pose,
+// by far less than that); one that alternates between sets rocks.
+bool SetChanged(const std::vector<std::array<double, 3>>& before, const std::vector<std::array<double, 3>>& now) {
+  if (before.size() != now.size()) return true;
+  for (const auto& p : now) {
+    bool matched = false;
+    for (const auto& q : before) {
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      matched = matched || dx * dx + dy * dy + dz * dz <= 1e-8;
+    }
+    if (!matched) return true;
+  }
+  return false;
+}
 
 // Warm up into contact (the first `settle` seconds), then time `steps` steps; scenes with
 // actuators follow their script (ScriptedControls) throughout.
@@ -39,6 +70,16 @@ Timing Measure(const std::string& path, Variant variant, bool decomposition, dou
   for (int i = 0; i < steps; ++i) ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
   t.step_us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
   t.ncon = d->ncon;
+  // Untimed: how often the contact set changes from step to step, over as many steps again.
+  std::vector<std::array<double, 3>> before = ObjectContacts(m.get(), d.get());
+  int changed = 0;
+  for (int i = 0; i < steps; ++i) {
+    ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
+    std::vector<std::array<double, 3>> now = ObjectContacts(m.get(), d.get());
+    changed += SetChanged(before, now);
+    before.swap(now);
+  }
+  t.set_changes = 100.0 * changed / std::max(1, steps);
   t.ok = true;
   return t;
 }
@@ -103,7 +144,7 @@ int main(int argc, char** argv) {
   if (quick) steps = std::max(20, steps / 10);
   LoadKcbpPlugin();
 
-  std::printf("%-18s %-14s %11s %11s %6s\n", "scene", "variant", "compile_ms", "step_us", "ncon");
+  std::printf("%-18s %-14s %11s %11s %6s %12s\n", "scene", "variant", "compile_ms", "step_us", "ncon", "set_change%");
   std::vector<std::string> ratios;
   for (const Scene& s : scenes) {
     std::string path = ScenePath(s.file);
@@ -118,7 +159,7 @@ int main(int argc, char** argv) {
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
     const double cold_kcbp = ColdCompileMs(path, Variant::kKcbp), cold_hull = ColdCompileMs(path, Variant::kHull);
     auto row = [&](const char* name, const Timing& t) {
-      if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d\n", s.file, name, t.compile_ms, t.step_us, t.ncon);
+      if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes);
       else std::printf("%-18s %-14s failed: %s\n", s.file, name, t.error.c_str());
     };
     row("kcbp", kcbp);
