@@ -193,7 +193,7 @@ def summary(scenes_, suite_rows):
         lines.append(f"| concave: {s['pair']} | MuJoCo hull wrong {s['hull_wrong']:.1%}, kcbp wrong {s['kcbp_wrong']:.1%} |")
     for r in scenes_:
         if "kcbp" in r:
-            lines.append(f"| step {r['scene']} | kcbp {r['kcbp']:.1f} us, MuJoCo {r['mujoco']:.1f} us (x{r['kcbp'] / r['mujoco']:.1f}); "
+            lines.append(f"| step {r['scene']} (mean from release) | kcbp {r['kcbp']:.1f} us, MuJoCo {r['mujoco']:.1f} us (x{r['kcbp'] / r['mujoco']:.1f}); "
                          f"free body z {r['kcbp_z']:.3f} vs {r['mujoco_z']:.3f} |")
         else:
             lines.append(f"| step {r['scene']} | convex decomposition {r['decomposition']:.1f} us; z {r['decomposition_z']:.3f} |")
@@ -212,7 +212,9 @@ def write_markdown(out, tight, speed, scenes_, suite_rows, scene_pairs, compare)
     md += ["", "## Build time against the exact hull (Gaussian points)", "", "![build time](build_time.png)", "",
            "| points | kcbp.build k=26 (ms) | CGAL exact hull (ms) | ratio |", "|---|---|---|---|"]
     md += [f"| {r['points']} | {r['kcbp_ms']:.1f} | {r['hull_ms']:.1f} | {r['hull_ms'] / r['kcbp_ms']:.1f}x |" for r in speed]
-    md += ["", "## Scenes: step time and where the free body ends", "", "![step time](step_time.png)", "",
+    md += ["", "## Scenes: step time and where the free body ends", "",
+           "Mean step time over the whole run from release, falls and landings included (kcbp_bench_scenes times "
+           "the settled steps only).", "", "![step time](step_time.png)", "",
            "| scene | kcbp us/step | MuJoCo hull us/step | decomposition us/step | z kcbp | z MuJoCo | frame |", "|---|---|---|---|---|---|---|"]
     for r in scenes_:
         img = r.get("image", "")
