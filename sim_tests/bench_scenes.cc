@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
   std::vector<Scene> scenes = {
       {"ball_torus.xml", nullptr, 0.5},        {"ball_bowl.xml", "ball_bowl_decomposition.xml", 0.5},
       {"mug_peg.xml", "mug_peg_decomposition.xml", 0.5}, {"peg_in_hole.xml", nullptr, 0.3},
-      {"bowl_stack.xml", nullptr, 0.5},        {"nut_bolt.xml", nullptr, 0.05},
+      {"bowl_stack.xml", "bowl_stack_decomposition.xml", 0.5}, {"nut_bolt.xml", nullptr, 0.05},
       {"mug_hook.xml", "mug_hook_decomposition.xml", 0.5},
       {"gripper_mug.xml", nullptr, 1.0},  // timed while the closed pads hold the mug
   };

@@ -91,5 +91,18 @@ TEST_F(AssemblyTest, HullStacksBowlsRimOnRim) {
   EXPECT_GT(std::max(rise[0], rise[1]), 0.0766 / 2);
 }
 
+// The usual workaround, object_sim's 12-piece convex decomposition of the bowl, nests them only
+// partly: its pieces are thicker than the bowl's wall, and each bowl rests 47 mm above the one
+// below (measured), where kcbp's rest 25 mm above.
+TEST_F(AssemblyTest, DecompositionStacksBowlsOverHalfABowlApart) {
+  ModelPtr m = Scene("bowl_stack_decomposition.xml");
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 2.0);
+  double rise[2];
+  BowlRises(m.get(), d.get(), rise);
+  for (double r : rise) EXPECT_GT(r, 0.0766 / 2);
+}
+
 }  // namespace
 }  // namespace kcbp::sim
