@@ -57,6 +57,10 @@ struct PairGeometry {
   std::vector<glm::dvec3> normal_b;
 };
 
+// Lens points measured per direction by thinnest_direction (chosen in patch_normal.cc); its caller
+// subsamples the lens evenly, keeping fewer than twice this.
+constexpr size_t kMaxLensPoints = 512;
+
 // The patch normal (A frame, from A to B): among `mean_normal` and the face normals of the patch's
 // cut triangles, the direction along which the lens points (the local intersection) are thinnest;
 // *out_width gets that thickness. See patch_normal.cc.

@@ -259,11 +259,20 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     in_b.clear(), in_a.clear();
     inside_vertices(b, true, f, a, pairs, patch, sc.cut_b, sc, in_b);
     inside_vertices(a, false, f, b, pairs, patch, sc.cut_a, sc, in_a);
-    // The lens of this patch; its thinnest face-normal direction replaces the mean normal.
+    // The lens of this patch (its crossing points, then B's and A's inside vertices), evenly
+    // subsampled to about kMaxLensPoints; its thinnest face-normal direction replaces the mean
+    // normal. Only the subsample is written (measured: copying all of a large patch's lens, 26k
+    // points a step for nut_bolt, before subsampling it cost more than measuring it).
     lens.clear();
-    for (uint32_t pi : patch) lens.push_back(pairs[pi].p), lens.push_back(pairs[pi].q);
-    for (const auto& v : in_b) lens.push_back(v.second);
-    for (const auto& v : in_a) lens.push_back(v.second);
+    {
+      const size_t total = 2 * patch.size() + in_b.size() + in_a.size();
+      const size_t stride = std::max<size_t>(1, total / kMaxLensPoints);
+      for (size_t i = 0; i < total; i += stride) {
+        if (i < 2 * patch.size()) lens.push_back(i % 2 == 0 ? pairs[patch[i / 2]].p : pairs[patch[i / 2]].q);
+        else if (i < 2 * patch.size() + in_b.size()) lens.push_back(in_b[i - 2 * patch.size()].second);
+        else lens.push_back(in_a[i - 2 * patch.size() - in_b.size()].second);
+      }
+    }
     double thickness = 0.0;
     n = thinnest_direction(a, pairs, geometry, patch, lens, n, &thickness);
     double cmin = INFINITY, cmax = -INFINITY;
@@ -304,9 +313,11 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       out.push_back(c), ++produced;
     }
     if (produced == 0) {
-      // Midway through the lens along n: the crossing points lie on its two ends.
-      double lo = INFINITY, hi = -INFINITY;
-      for (const auto& x : lens) lo = std::min(lo, glm::dot(n, x)), hi = std::max(hi, glm::dot(n, x));
+      // Midway through the lens along n: the crossing points lie on its two ends. (With inside
+      // vertices whose rays all missed, an open mesh, the picked ones stand for all of them.)
+      double lo = cmin, hi = cmax;
+      for (const auto* side : {&in_b, &in_a})
+        for (const auto& v : *side) lo = std::min(lo, glm::dot(n, v.second)), hi = std::max(hi, glm::dot(n, v.second));
       for (uint32_t pi : patch) {
         ContactCandidate c;
         const glm::dvec3 mid = (pairs[pi].p + pairs[pi].q) * 0.5;

@@ -25,9 +25,9 @@ namespace kcbp::detail {
 namespace {
 
 // Measured (python -m kcbp.compare --suite convex, kcbp's own contacts; ball_torus step): 48 and
-// 1536 gave the same agreement as these at 7% more time, 16 and 256 lost 0.4% on cylinder-sphere.
+// 1536 gave the same agreement as these (24 and kMaxLensPoints = 512) at 7% more time, 16 and 256
+// lost 0.4% on cylinder-sphere.
 constexpr size_t kMaxCandidates = 24;        // distinct directions tried per patch
-constexpr size_t kMaxLensPoints = 512;      // lens points measured per direction (evenly subsampled)
 constexpr double kSameDirection = 0.99996;   // cos 0.5 deg: candidates closer than this are one
 
 // The lens (structure of arrays) and its extent along a direction, four independent min/max
@@ -81,8 +81,7 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>
   NormalScratch& scratch = thread_scratch<NormalScratch>();  // per thread: queries run concurrently
   Lens& lens = scratch.lens;
   lens.x.clear(), lens.y.clear(), lens.z.clear();
-  const size_t stride = std::max<size_t>(1, lens_in.size() / kMaxLensPoints);
-  for (size_t i = 0; i < lens_in.size(); i += stride) lens.x.push_back(lens_in[i].x), lens.y.push_back(lens_in[i].y), lens.z.push_back(lens_in[i].z);
+  for (const glm::dvec3& p : lens_in) lens.x.push_back(p.x), lens.y.push_back(p.y), lens.z.push_back(p.z);  // subsampled by the caller
   // Candidates by the length of intersection curve they carry, longest first (ties in patch
   // order): the faces that dominate the contact are tried before the cap cuts the list. Only
   // the head of that order is needed, so it is sorted a window at a time.
