@@ -261,8 +261,8 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     inside_vertices(a, false, f, b, pairs, patch, sc.cut_a, sc, in_a);
     // The lens of this patch (its crossing points, then B's and A's inside vertices), evenly
     // subsampled to about kMaxLensPoints; its thinnest face-normal direction replaces the mean
-    // normal. Only the subsample is written (measured: copying all of a large patch's lens, 26k
-    // points a step for nut_bolt, before subsampling it cost more than measuring it).
+    // normal. Only the subsample is written (nut_bolt's patch has 26k lens points: copying them
+    // all before subsampling was 1.6% of its step).
     lens.clear();
     {
       const size_t total = 2 * patch.size() + in_b.size() + in_a.size();

@@ -70,7 +70,7 @@ struct Weighted {  // a candidate direction and the intersection curve length it
 struct NormalScratch {
   Lens lens;
   std::vector<Weighted> weighted;
-  std::vector<glm::dvec3> candidates;  // kept with its capacity: allocating it per patch was a third of this function's time
+  std::vector<glm::dvec3> candidates;  // kept with its capacity: no allocation per patch
 };
 
 }  // namespace
@@ -92,7 +92,8 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>
   uint32_t count = 0;
   for (uint32_t pi : patch) {
     const double w = geometry.length[pi];
-    const glm::dvec3 &na = a.triangle_normals[pairs[pi].ta], nb = -geometry.normal_b[pi];
+    const glm::dvec3& na = a.triangle_normals[pairs[pi].ta];
+    const glm::dvec3 nb = -geometry.normal_b[pi];
     if (na != glm::dvec3(0.0)) weighted[count] = {w, count, na}, ++count;
     if (nb != glm::dvec3(0.0)) weighted[count] = {w, count, nb}, ++count;
   }
