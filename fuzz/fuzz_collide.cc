@@ -77,9 +77,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   p.type = static_cast<kcbp::PrimitiveType>((mode & 7) % 5);
   p.size = glm::dvec3(0.05 + std::fabs(std::fmod(t[0] * 7, 0.5)), 0.05 + std::fabs(std::fmod(t[1] * 7, 0.5)),
                       0.05 + std::fabs(std::fmod(t[2] * 7, 0.5)));
-  auto query = [&](const kcbp::Pose& pose, kcbp::CollideResult& out, kcbp::CandidateCache* c) {
-    if ((mode & 7) == 0) kcbp::collide(*shapes.ring, pa, *shapes.ball, pose, o, out, c);
-    else kcbp::collide(*shapes.ring, pa, p, pose, o, out, c);
+  static kcbp::ContactMemory memory;  // across inputs too: remembered contacts of any earlier pose
+  auto query = [&](const kcbp::Pose& pose, kcbp::CollideResult& out, kcbp::CandidateCache* c, kcbp::ContactMemory* m = nullptr) {
+    if ((mode & 7) == 0) kcbp::collide(*shapes.ring, pa, *shapes.ball, pose, o, out, c, m);
+    else kcbp::collide(*shapes.ring, pa, p, pose, o, out, c, m);
   };
   auto same = [](const kcbp::CollideResult& x, const kcbp::CollideResult& y) {
     if (x.intersect != y.intersect || x.contacts.size() != y.contacts.size() || x.pairs != y.pairs) return false;
@@ -101,6 +102,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       query(moved, plain_moved, nullptr);
       query(moved, cached, &cache);
       if (!same(plain_moved, cached)) __builtin_trap();
+    }
+    if (mode & 64) {
+      // With a memory: what it keeps stays within the cap and never costs depth (a kept contact
+      // within 0.8 of the plain answer's deepest), and it holds what the answer holds.
+      kcbp::CollideResult remembered;
+      query(pb, remembered, nullptr, &memory);
+      if (static_cast<int>(remembered.contacts.size()) > o.max_contacts) __builtin_trap();
+      if (memory.count != std::min(static_cast<int>(remembered.contacts.size()), kcbp::ContactMemory::kMax)) __builtin_trap();
+      if (remembered.contacts.empty() != r.contacts.empty()) __builtin_trap();
+      if (!r.contacts.empty() && r.contacts[0].dist < 0 && !(remembered.contacts[0].dist <= 0.8 * r.contacts[0].dist)) __builtin_trap();
+      for (const auto& c : remembered.contacts)
+        if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || std::fabs(glm::length(c.normal) - 1.0) > 1e-6)
+          __builtin_trap();
     }
   } catch (const kcbp::InputError&) {
     return 0;

@@ -23,6 +23,7 @@ add_library(kcbp_core STATIC
   src/collide_mesh.cc
   src/collide_primitive.cc
   src/contact_reduce.cc
+  src/contact_memory.cc
   src/mesh_contacts.cc
   src/patch_normal.cc
   src/primitive_sdf.cc

@@ -17,6 +17,7 @@ add_library(kcbp_collision SHARED
   model_build.cc
   support_backend.cc
   collision_table.cc
+  contact_memory_state.cc
   visualize.cc
 )
 target_link_libraries(kcbp_collision PRIVATE kcbp_core kcbp_mujoco)

@@ -9,6 +9,7 @@
 #include "kcbp_collision.h"
 #include "model_build.h"
 #include "coherence_cache.h"
+#include "contact_memory_state.h"
 
 namespace kcbp::plugin {
 namespace {
@@ -103,16 +104,30 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   // cached answer is exactly what the query would return).
   thread_local CollideResult result;
   thread_local CoherenceCache coherence;
+  // The pair's contact memory (contact_memory_state.h): read from plugin_state, written to this
+  // step's buffer. A is the mesh: g1 for a mesh pair, g2 (the mesh) against a primitive.
+  const int memory_slot = self->MemorySlotOf(m->ngeom, g1, g2);
+  ContactMemory memory;
+  const int geom_a = mesh1 ? g1 : g2;
+  const bool a_is_lower = geom_a == std::min(g1, g2);
+  if (memory_slot >= 0)
+    ReadMemory(d->plugin_state + m->plugin_stateadr[inst] + static_cast<size_t>(memory_slot) * kMemorySlotSize, a_is_lower, &memory);
+  ContactMemory* use_memory = memory_slot >= 0 ? &memory : nullptr;
+  auto remember = [&] {
+    if (use_memory) WriteMemory(memory, a_is_lower, self->NextMemory(memory_slot, d->time));
+  };
   try {
     const uint64_t key = CoherenceCache::Key(m, g1, g2);
     if (!mesh1) {
       int n = collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result,
-                      config.coherence ? &coherence.For(key, build.geom_bvh[g2], nullptr).candidates : nullptr);
+                      config.coherence ? &coherence.For(key, build.geom_bvh[g2], nullptr).candidates : nullptr, use_memory);
+      remember();
       n = std::min({n, cap, static_cast<int>(result.contacts.size())});
       return WriteContacts(result, n, /*flip=*/true, con);
     }
     int n = collide(*bvh1, PoseOfGeom(d, g1), *bvh2, PoseOfGeom(d, g2), options, result,
-                    config.coherence ? &coherence.For(key, build.geom_bvh[g1], build.geom_bvh[g2]).candidates : nullptr);
+                    config.coherence ? &coherence.For(key, build.geom_bvh[g1], build.geom_bvh[g2]).candidates : nullptr, use_memory);
+    remember();
     n = std::min({n, cap, static_cast<int>(result.contacts.size())});
     return WriteContacts(result, n, /*flip=*/false, con);
   } catch (...) {

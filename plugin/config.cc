@@ -88,7 +88,7 @@ std::string InstanceConfig::BuildKey() const {
 
 std::string InstanceConfig::FullKey() const {
   return name + "|" + BuildKey() + "|" + std::to_string(maxcontact) + "|" + std::to_string(vis_depth) + "|" +
-         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "");
+         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "");
 }
 
 bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error) {
@@ -111,6 +111,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
   if (!f.Bool("verbose", &config->verbose)) return false;
   if (!f.Choice("convex", {"mujoco", "kcbp"}, &config->convex)) return false;
   if (!f.Bool("coherence", &config->coherence)) return false;
+  if (!f.Bool("memory", &config->memory)) return false;
   return true;
 }
 

@@ -9,10 +9,10 @@
 namespace kcbp::plugin {
 
 // Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
-inline constexpr int kNumConfigKeys = 13;
+inline constexpr int kNumConfigKeys = 14;
 inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
     "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex", "coherence",
-    "quality"};
+    "quality", "memory"};
 
 struct InstanceConfig {
   std::string name;         // instance name from MJCF, used in every message
@@ -39,6 +39,10 @@ struct InstanceConfig {
   // Temporal coherence (coherence_cache.h): true skips work that provably finds nothing, with
   // results bit-identical to false, which runs every query in full (for checking and timing).
   bool coherence = true;
+  // Contact memory (kcbp::ContactMemory, contact_memory_state.h): each pair keeps its contact set
+  // from step to step where it still holds, in mjData's plugin state; false reduces every step
+  // afresh (a resting ring contact then alternates between sets and rocks).
+  bool memory = true;
 
   // The build settings only: two geoms whose build keys are equal share one BVH per mesh.
   std::string BuildKey() const;

@@ -20,5 +20,5 @@ ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp \
 # exit-time scan is off here (it crashes on MuJoCo's worker threads); memory growth over load and
 # free cycles is tested by sim_test_memory in the normal build.
 ASAN_OPTIONS=detect_leaks=0 \
-  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -R '^sim_test_(coherence|config|contacts|dispatch|lifecycle|manipulation)$'
+  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -R '^sim_test_(coherence|config|contacts|contact_sets|dispatch|lifecycle|manipulation)$'
 scripts/fuzz.sh "$build" "$seconds"

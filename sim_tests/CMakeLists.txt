@@ -6,7 +6,7 @@ target_compile_definitions(kcbp_scene_support PRIVATE
   KCBP_DEFAULT_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}" KCBP_DEFAULT_MODELS="${PROJECT_SOURCE_DIR}/models")
 
 if(KCBP_BUILD_TESTS)
-  foreach(t cavities assembly coherence config contacts lifecycle manipulation memory threads)
+  foreach(t cavities assembly coherence config contacts contact_sets lifecycle manipulation memory threads)
     kcbp_test(sim_test_${t} test_${t}.cc fixture.cc LIBS kcbp_scene_support GTest::gtest)
     set_target_properties(sim_test_${t} PROPERTIES BUILD_RPATH ${KCBP_MUJOCO_DIR})
     add_dependencies(sim_test_${t} kcbp_collision)

@@ -1,4 +1,5 @@
 // Pieces every collide overload uses: poses in, contacts out.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -51,8 +52,14 @@ RelativePose relative_pose(const Pose& a, const Pose& b, const char* what) {
 }
 
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
-                     double spacing, CollideResult& result) {
-  reduce_contacts(candidates, o.max_contacts, spacing, result.contacts);
+                     double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory) {
+  if (!memory || !remembered_contacts(candidates, o.max_contacts, spacing, f, size, *memory, result.contacts))
+    reduce_contacts(candidates, o.max_contacts, spacing, result.contacts);
+  if (memory) {
+    memory->count = std::min(static_cast<int>(result.contacts.size()), ContactMemory::kMax);
+    for (int k = 0; k < memory->count; ++k)
+      memory->in_a[k] = result.contacts[k].pos, memory->in_b[k] = f.apply_inverse(result.contacts[k].pos);
+  }
   for (Contact& c : result.contacts) {
     c.pos = pose_a.rotation * c.pos + pose_a.translation;
     c.normal = pose_a.rotation * c.normal;

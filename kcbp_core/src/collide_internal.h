@@ -68,8 +68,27 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens,
                               const glm::dvec3& mean_normal, double* out_width);
 
-// Writes the reduced contacts of `candidates` (A frame) into result in the world frame.
+// Whether candidate i lies within `spacing` of a kept one (the same point).
+bool near_any(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& kept, uint32_t i, double spacing);
+// The candidates' indices deepest first (kcbp/contacts.h: deeper_contact).
+std::vector<uint32_t> deepest_first(const std::vector<ContactCandidate>& candidates);
+// Adds to `kept` the candidate farthest from everything kept (ties to the earlier in `order`)
+// until max_contacts, or until only candidates within `spacing` of a kept one remain: the spread
+// step of the reduction (contact_reduce.cc), which keeps a capped set spanning the contact area.
+void spread_contacts(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& order, int max_contacts,
+                     double spacing, std::vector<uint32_t>& kept);
+
+// Writes the reduced contacts of `candidates` (A frame) into result in the world frame. With a
+// memory (kcbp/collide.h: ContactMemory), the remembered contacts first where they still hold
+// (`size`: the smaller shape's, which scales the matching distance), then the memory is
+// overwritten with the result.
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
-                     double spacing, CollideResult& result);
+                     double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory);
+
+// The contacts of a ContactMemory still held by `candidates` (A frame), filled up to the cap by
+// spreading, deepest first, into out (A frame); false where the plain reduction must decide (see
+// ContactMemory). contact_memory.cc.
+bool remembered_contacts(const std::vector<ContactCandidate>& candidates, int max_contacts, double spacing,
+                         const RelativePose& f, double size, const ContactMemory& memory, std::vector<Contact>& out);
 
 }  // namespace kcbp::detail

@@ -400,7 +400,7 @@ void check_options(const CollideOptions& o) {
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b, const CollideOptions& o,
-            CollideResult& out, CandidateCache* cache) {
+            CollideResult& out, CandidateCache* cache, ContactMemory* memory) {
   out.intersect = false;
   out.contacts.clear();
   out.pairs.clear();
@@ -418,6 +418,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     if (left > o.margin * (1 + 1e-12) + 1e-12 * cache->apart_separation) {
       out.separation = left;
       out.stats.from_candidate_cache = true;
+      if (memory) memory->count = 0;
       return 0;
     }
   }
@@ -470,7 +471,10 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   out.intersect = !pairs.empty();
   if (o.want_pairs)
     for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
-  if (o.boolean_only) return 0;
+  if (o.boolean_only) {
+    if (memory) memory->count = 0;
+    return 0;
+  }
   if (!pairs.empty()) {
     detail::penetration_candidates(a, b, f, pairs, cands);
   } else {
@@ -485,7 +489,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       cands.push_back(c);  // one patch: the reduction spreads them
     }
   }
-  detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out);
+  detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out, f,
+                          std::min(a.length_scale, b.length_scale), memory);
   // Less the double rounding of the triangle-level bounds.
   if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
   if (cache && !o.boolean_only) {

@@ -95,7 +95,7 @@ struct PrimitiveQueryScratch {
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
-            const CollideOptions& o, CollideResult& out, CandidateCache* cache) {
+            const CollideOptions& o, CollideResult& out, CandidateCache* cache, ContactMemory* memory) {
   out.intersect = false;
   out.contacts.clear();
   out.pairs.clear();
@@ -238,9 +238,13 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       detail::list_made(*cache);
     }
   } else if (traverse(0.0, nullptr)) {
+    if (memory) memory->count = 0;
     return 0;
   }
-  if (o.boolean_only) return 0;
+  if (o.boolean_only) {
+    if (memory) memory->count = 0;
+    return 0;
+  }
   for (const Contact& c : found) {
     ContactCandidate cc;
     cc.contact = c;
@@ -254,7 +258,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     cc.contact = c;
     cands.push_back(cc);
   }
-  detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, radius), out);
+  detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, radius), out, f, std::min(a.length_scale, 2 * radius),
+                          memory);
   return static_cast<int>(out.contacts.size());
 }
 

@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "collide_internal.h"
 #include "kcbp/contacts.h"
 #include "kcbp/gjk.h"
 
@@ -98,33 +99,63 @@ bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepe
 
 }  // namespace
 
+namespace detail {
+
+bool near_any(const std::vector<ContactCandidate>& cands, const std::vector<uint32_t>& kept, uint32_t i, double spacing) {
+  for (uint32_t k : kept)
+    if (glm::length(cands[k].contact.pos - cands[i].contact.pos) <= spacing) return true;
+  return false;
+}
+
+std::vector<uint32_t> deepest_first(const std::vector<ContactCandidate>& cands) {
+  std::vector<uint32_t> order(cands.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t i, uint32_t j) { return deeper_contact(cands[i].contact, cands[j].contact); });
+  return order;
+}
+
+void spread_contacts(const std::vector<ContactCandidate>& cands, const std::vector<uint32_t>& order, int max_contacts,
+                     double spacing, std::vector<uint32_t>& kept) {
+  std::vector<char> used(cands.size(), 0);
+  std::vector<double> min_d2(cands.size(), INFINITY);
+  auto update = [&](uint32_t k) {
+    used[k] = 1;
+    for (uint32_t i = 0; i < cands.size(); ++i) {
+      const glm::dvec3 d = cands[i].contact.pos - cands[k].contact.pos;
+      min_d2[i] = std::min(min_d2[i], glm::dot(d, d));
+    }
+  };
+  for (uint32_t k : kept) update(k);
+  const double spacing2 = spacing * spacing;
+  while (static_cast<int>(kept.size()) < max_contacts) {
+    double best = spacing2;
+    int pick = -1;
+    for (uint32_t i : order)
+      if (!used[i] && min_d2[i] > best) best = min_d2[i], pick = static_cast<int>(i);
+    if (pick < 0) break;
+    kept.push_back(pick);
+    update(pick);
+  }
+}
+
+}  // namespace detail
+
 void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contacts, double spacing,
                      std::vector<Contact>& out) {
   out.clear();
   if (cands.empty() || max_contacts < 1) return;
-  // Deepest first; ties by position so the choice does not depend on traversal order.
-  auto deeper = [&](uint32_t i, uint32_t j) {
-    const Contact &a = cands[i].contact, &b = cands[j].contact;
-    if (a.dist != b.dist) return a.dist < b.dist;
-    if (a.pos.x != b.pos.x) return a.pos.x < b.pos.x;
-    if (a.pos.y != b.pos.y) return a.pos.y < b.pos.y;
-    return a.pos.z < b.pos.z;
-  };
   if (max_contacts == 1) {  // the deepest alone, in one pass: no sort
     uint32_t deepest = 0;
     for (uint32_t i = 1; i < cands.size(); ++i)
-      if (deeper(i, deepest)) deepest = i;
+      if (deeper_contact(cands[i].contact, cands[deepest].contact)) deepest = i;
     Contact c;
     if (clearing_contact(cands, deepest, spacing, c)) {
       out.push_back(c);
       return;
     }
   }
-  std::vector<uint32_t> order(cands.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), deeper);
+  const std::vector<uint32_t> order = detail::deepest_first(cands);
   std::vector<uint32_t> kept;
-  std::vector<char> used(cands.size(), 0);
   // 1. The deepest of each patch, deepest patches first. Depths within `tie` of the deepest count
   //    as equal (a flat face resting on a flat face): among those the one farthest from the
   //    patch's centroid, so the spread step that follows starts from an extreme point and a
@@ -149,29 +180,17 @@ void reduce_contacts(const std::vector<ContactCandidate>& cands, int max_contact
       const glm::dvec3 d = cands[j].contact.pos - centroid;
       if (glm::dot(d, d) > far) far = glm::dot(d, d), pick = j;
     }
-    kept.push_back(pick), used[pick] = 1;
+    // Two patches can share their deepest point: the two intersection curves that bound one
+    // band-shaped overlap (a ball seated on a ring) are two patches over the same inside
+    // vertices. The point is kept once (twice, it was two contacts in one place: a doubled
+    // stiffness there and a wasted slot of the cap).
+    if (detail::near_any(cands, kept, pick, spacing)) continue;
+    kept.push_back(pick);
   }
   // 2. Spread: the candidate farthest from everything kept (ties to the deeper one, which comes
   //    first in `order`), until the cap or until only near-duplicates remain.
-  std::vector<double> min_d2(cands.size(), INFINITY);
-  auto update = [&](uint32_t k) {
-    for (uint32_t i = 0; i < cands.size(); ++i) {
-      const glm::dvec3 d = cands[i].contact.pos - cands[k].contact.pos;
-      min_d2[i] = std::min(min_d2[i], glm::dot(d, d));
-    }
-  };
-  for (uint32_t k : kept) update(k);
-  const double spacing2 = spacing * spacing;
-  while (static_cast<int>(kept.size()) < max_contacts) {
-    double best = spacing2;
-    int pick = -1;
-    for (uint32_t i : order)
-      if (!used[i] && min_d2[i] > best) best = min_d2[i], pick = static_cast<int>(i);
-    if (pick < 0) break;
-    kept.push_back(pick), used[pick] = 1;
-    update(pick);
-  }
-  std::sort(kept.begin(), kept.end(), deeper);
+  detail::spread_contacts(cands, order, max_contacts, spacing, kept);
+  std::sort(kept.begin(), kept.end(), [&](uint32_t i, uint32_t j) { return deeper_contact(cands[i].contact, cands[j].contact); });
   for (uint32_t i : kept) out.push_back(cands[i].contact);
 }
 

@@ -201,6 +201,75 @@ TEST(Contacts, OneContactCapOnAConvexContactIsTheDeepest) {
   }
 }
 
+// A ContactMemory along a jittering rest (a ball seated on a torus ring, moved by micrometres and
+// microradians each query, as a resting body is): without memory the 4 contacts are re-picked
+// from a ring of nearly equally deep candidates and the set changes between queries; with it the
+// set stays. Then the ball is pushed hard against one side: that side's deepest point must be in
+// the answer (the memory gives way to depth), the same as without memory.
+TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
+  // As coarse as ball_torus.xml's meshes, where each side of the contact has fewer inside
+  // vertices than the rays cast per side: every one of them is a candidate, so the candidates
+  // themselves hold still. (Finer meshes have more; the sample of them that gets rays then moves
+  // with tiny motions, and no memory can keep a candidate that is not there: a known limit.)
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.7), {});
+  CollideOptions four;
+  // Seated 0.004 deep (the ring's overlap 1.1 - sqrt(1 + h^2)) and 0.003 off the axis, as a
+  // soft contact rests: a ring of candidates of nearly equal depths. (Measured: in this regime
+  // the test passes for every seed tried; at 0.004 deep and 0.001 off, the fourth contact, a
+  // shallow one the spread adds, flips between two mirror-image candidates with memory too: the
+  // memory holds only contacts at least half as deep as the deepest.)
+  const double kRest = std::sqrt((1.1 - 0.004) * (1.1 - 0.004) - 1), kOff = 0.003;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  auto jittered = [&] {
+    Pose p = at({kOff + 1e-6 * jitter(rng), 1e-6 * jitter(rng), kRest + 1e-6 * jitter(rng)});
+    const double a = 1e-5 * jitter(rng);  // a small turn about x
+    p.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, std::cos(a), std::sin(a)), glm::dvec3(0, -std::sin(a), std::cos(a)));
+    return p;
+  };
+  auto same_set = [](const CollideResult& x, const CollideResult& y) {
+    if (x.contacts.size() != y.contacts.size()) return false;
+    for (const Contact& c : x.contacts) {
+      bool matched = false;
+      for (const Contact& e : y.contacts) matched = matched || glm::length(c.pos - e.pos) < 1e-3;
+      if (!matched) return false;
+    }
+    return true;
+  };
+  int changes_plain = 0, changes_memory = 0;
+  ContactMemory memory;
+  CollideResult prev_plain, prev_memory, r;
+  for (int i = 0; i < 40; ++i) {
+    const Pose p = jittered();
+    collide(*torus, Pose{}, *ball, p, four, r);
+    ASSERT_EQ(r.contacts.size(), 4u);
+    if (i > 0) changes_plain += !same_set(r, prev_plain);
+    prev_plain = r;
+    collide(*torus, Pose{}, *ball, p, four, r, nullptr, &memory);
+    ASSERT_EQ(r.contacts.size(), 4u);
+    ASSERT_EQ(memory.count, 4);
+    for (const Contact& c : r.contacts) EXPECT_LT(c.dist, 0.0);
+    if (i > 0) changes_memory += !same_set(r, prev_memory);
+    prev_memory = r;
+  }
+  EXPECT_GT(changes_plain, 5) << "the ring's set changes under jitter without memory (the case memory is for)";
+  EXPECT_EQ(changes_memory, 0);
+  // Lowered to 0.4 and pushed 0.03 towards +x: the +x side of the ring is now far deeper than
+  // anything remembered.
+  CollideResult plain, remembered;
+  collide(*torus, Pose{}, *ball, at({0.03, 0, 0.4}), four, plain);
+  collide(*torus, Pose{}, *ball, at({0.03, 0, 0.4}), four, remembered, nullptr, &memory);
+  ASSERT_FALSE(plain.contacts.empty());
+  ASSERT_FALSE(remembered.contacts.empty());
+  EXPECT_EQ(remembered.contacts[0].dist, plain.contacts[0].dist);
+  EXPECT_EQ(remembered.contacts[0].pos, plain.contacts[0].pos);
+  // Apart: no contact, and the memory is emptied.
+  collide(*torus, Pose{}, *ball, at({0, 0, 3}), four, remembered, nullptr, &memory);
+  EXPECT_TRUE(remembered.contacts.empty());
+  EXPECT_EQ(memory.count, 0);
+}
+
 // Cavities: contact only where the surfaces meet, never where only the hulls would.
 TEST(Cavities, SphereInsideBowlTouchesNothingUntilItReachesTheWall) {
   const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.85, 16, 32), {});

@@ -156,11 +156,34 @@ struct CandidateCache {
   void clear() { valid = false, candidates.clear(), gaps.clear(), measured.clear(); }
 };
 
+// The contacts a pair's last query kept, for its next query along the same motion: a resting
+// contact then keeps its contact set from step to step. Without it the reduction picks the
+// deepest candidate and spreads from there, and where several candidates are about as deep (a
+// ball on a ring, a mug on a hook) which one is deepest changes with every tiny motion: the set
+// alternated at most steps and the ball rocked at up to 0.02 rad/s. Given a memory, a query keeps,
+// in the memory's order, the candidate nearest each remembered contact (within a hundredth of the
+// smaller shape's size, and at least half as deep as the deepest candidate), fills up to the cap
+// by spreading as the reduction does, and writes what it kept back (contact_memory.cc). The plain
+// reduction decides instead where no kept contact is within 0.8 of the deepest depth (a contact
+// that has moved, or a new, deeper one), where nothing remembered is found, where nothing
+// penetrates, and with a cap of one. So a new contact region gets a contact from the spread while
+// the cap has room, and otherwise once it is 1.25 times as deep as the deepest kept one.
+// Unlike a CandidateCache this changes answers: they depend on the memory as well as the pose.
+struct ContactMemory {
+  static constexpr int kMax = 8;  // contacts remembered (MuJoCo's mesh caps are 4 and 5)
+  int count = 0;
+  glm::dvec3 in_a[kMax];  // each contact's point in A's frame ...
+  glm::dvec3 in_b[kMax];  // ... and in B's: it is matched at their midpoint at the new pose
+};
+
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
-// With `cache` (ignored by boolean_only queries), see CandidateCache.
+// With `cache` (ignored by boolean_only queries), see CandidateCache; with `memory`, see
+// ContactMemory (read, then overwritten with this query's contacts; emptied by a boolean query).
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b,
-            const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr);
+            const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr,
+            ContactMemory* memory = nullptr);
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& b, const Pose& pose_b,
-            const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr);
+            const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr,
+            ContactMemory* memory = nullptr);
 
 }  // namespace kcbp

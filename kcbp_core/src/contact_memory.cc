@@ -1,0 +1,68 @@
+// The contact set a pair keeps from one query to the next (kcbp/collide.h: ContactMemory).
+//
+// Where many candidates are about equally deep (a ball seated on a ring, a bowl nested in a bowl,
+// a nut on its threads), the plain reduction's first pick, the deepest, moves from candidate to
+// candidate with every micrometre of motion, and the spread that follows from it changes the whole
+// set: MuJoCo then gets another set of 4 contacts at most steps, and the object rocks. Here the
+// set carries over: each remembered contact takes the candidate nearest to where it is now (its
+// points in A's and B's frames, both moved to the new pose: their midpoint), if that candidate is
+// at least half as deep as the deepest, and the rest of the cap is filled by the reduction's
+// spread. Where no kept contact is within 0.8 of the deepest depth (the contact has moved, or a
+// deeper one has appeared), the plain reduction decides, and its deepest-first choice starts a
+// new memory.
+//
+// Measured (python, 1000 steps after 3000, contact sets compared at 0.1 mm): the mesh ball on the
+// torus ring changed its set at 0 steps (300 of 500 without memory), its largest |qvel| 9e-4
+// (2e-2); the mug on its hook 0 (162 of 500), the nut on its bolt 50 of 1000 (43 of 500). The bowl
+// stack is helped only while it is still: later its upper bowl rocks between two poses whose
+// candidates differ (one vertex 0.6 mm deep comes and goes), and the set changes at 200-400 of
+// 1000 steps as before. Tried and dropped: thresholds relative to each patch's own deepest, and a
+// check that every patch about as deep as the deepest keeps a contact (the ball's ring set
+// changed at 70 and 590 of 1000 steps); keeping every remembered contact however shallow and
+// swapping in the deepest candidate for the kept one nearest it (the ball rocked at 0.8 rad/s).
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "collide_internal.h"
+
+namespace kcbp::detail {
+namespace {
+
+constexpr double kReach = 0.01;      // how far a remembered contact may have moved, in units of the smaller shape's size
+constexpr double kKeptDepth = 0.5;   // a remembered contact holds on candidates at least this fraction of the deepest's depth
+constexpr double kDeepEnough = 0.8;  // the kept set must hold a contact at least this fraction of the deepest's depth
+
+}  // namespace
+
+bool remembered_contacts(const std::vector<ContactCandidate>& cands, int max_contacts, double spacing,
+                         const RelativePose& f, double size, const ContactMemory& memory, std::vector<Contact>& out) {
+  if (memory.count <= 0 || max_contacts < 2 || cands.empty()) return false;
+  double deepest = INFINITY;
+  for (const auto& c : cands) deepest = std::min(deepest, c.contact.dist);
+  if (!(deepest < 0)) return false;  // nothing penetrates: the nearest points are the answer
+  const double reach2 = (kReach * size) * (kReach * size);
+  std::vector<uint32_t> kept;
+  std::vector<char> used(cands.size(), 0);
+  for (int k = 0; k < std::min(memory.count, ContactMemory::kMax) && static_cast<int>(kept.size()) < max_contacts; ++k) {
+    const glm::dvec3 now = 0.5 * (memory.in_a[k] + f.apply(memory.in_b[k]));
+    int best = -1;
+    double best_d2 = reach2;
+    for (uint32_t j = 0; j < cands.size(); ++j) {
+      if (used[j] || !(cands[j].contact.dist <= kKeptDepth * deepest)) continue;
+      const glm::dvec3 d = cands[j].contact.pos - now;
+      if (glm::dot(d, d) < best_d2) best_d2 = glm::dot(d, d), best = static_cast<int>(j);
+    }
+    if (best >= 0 && !near_any(cands, kept, best, spacing)) kept.push_back(best), used[best] = 1;
+  }
+  if (std::none_of(kept.begin(), kept.end(), [&](uint32_t j) { return cands[j].contact.dist <= kDeepEnough * deepest; })) return false;
+  spread_contacts(cands, deepest_first(cands), max_contacts, spacing, kept);
+  std::sort(kept.begin(), kept.end(), [&](uint32_t i, uint32_t j) { return deeper_contact(cands[i].contact, cands[j].contact); });
+  out.clear();
+  for (uint32_t i : kept) out.push_back(cands[i].contact);
+  return true;
+}
+
+}  // namespace kcbp::detail
