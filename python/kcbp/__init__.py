@@ -6,15 +6,17 @@
     c = kcbp.collide(mesh, pose_a, mesh, pose_b, margin=0.0, max_contacts=4)
     cache = kcbp.Cache()                     # one per pair along a trajectory: same answers, faster
     c = kcbp.collide(mesh, pose_a, mesh, pose_b, cache=cache)
+    memory = kcbp.ContactMemory()            # one per pair: a resting contact keeps its contact set
+    c = kcbp.collide(mesh, pose_a, mesh, pose_b, cache=cache, memory=memory)
     kcbp.load_plugin()                       # registers kcbp.collision with mujoco, once
 
 Arrays: points/vertices (N, 3) float64 (other float dtypes convert), faces (T, 3) integers. A wrong
 shape raises TypeError, a bad value (NaN, an index out of range, a bad option) ValueError.
 """
-from ._ext import (Cache, Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area, build_kdop,
-                   exact_hull, read_mesh)
+from ._ext import (Cache, ContactMemory, Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area,
+                   build_kdop, exact_hull, read_mesh)
 from .collide import collide, pose
 from .plugin import PluginNotBuiltError, load_plugin, plugin_path
 
-__all__ = ["Cache", "Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
+__all__ = ["Cache", "ContactMemory", "Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
            "exact_hull", "read_mesh", "collide", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError"]

@@ -40,7 +40,7 @@ def pose(p):
                     f"got {type(p).__name__}")
 
 
-def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False, cache=None):
+def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False, cache=None, memory=None):
     """Contacts between kcbp.Mesh `mesh_a` and `b` (a kcbp.Mesh or kcbp.Primitive) at the given poses.
 
     Returns kcbp.Contacts: pos (n, 3), normal (n, 3) from A to B, dist (n,) (negative when
@@ -48,13 +48,19 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
     max_contacts. The GIL is released during the query.
 
     cache: a kcbp.Cache kept with this pair of shapes while they move along a trajectory (temporal
-    coherence, as the plugin does per pair): the same answers, faster at rest or apart."""
+    coherence, as the plugin does per pair): the same answers, faster at rest or apart.
+
+    memory: a kcbp.ContactMemory kept with this pair along a trajectory (as the plugin does per
+    pair): a resting contact keeps its contact set from query to query instead of re-choosing it;
+    the answers then depend on the memory as well as the pose."""
     if cache is not None and not isinstance(cache, _ext.Cache):
         raise TypeError(f"collide: cache must be a kcbp.Cache or None, got {type(cache).__name__}")
+    if memory is not None and not isinstance(memory, _ext.ContactMemory):
+        raise TypeError(f"collide: memory must be a kcbp.ContactMemory or None, got {type(memory).__name__}")
     ra, ta = pose(pose_a)
     rb, tb = pose(pose_b)
     return _ext._collide(mesh_a, ra, ta, b, rb, tb, _number("margin", margin, float), _number("max_contacts", max_contacts, int),
-                         bool(pairs), bool(boolean_only), cache)
+                         bool(pairs), bool(boolean_only), cache, memory)
 
 
 def _number(name, value, kind):

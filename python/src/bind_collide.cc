@@ -34,6 +34,12 @@ struct PyCache {
   }
 };
 
+// A ContactMemory held from Python (kcbp.ContactMemory): one query uses it at a time.
+struct PyMemory {
+  ContactMemory memory;
+  std::mutex busy;
+};
+
 PrimitiveType primitive_type(const std::string& name) {
   if (name == "sphere") return PrimitiveType::kSphere;
   if (name == "capsule") return PrimitiveType::kCapsule;
@@ -154,9 +160,30 @@ void bind_collide(nb::module_& m) {
         return "<kcbp.Cache " + std::to_string(c.cache.candidates.size()) + " candidates" + (c.cache.apart ? ", apart>" : ">");
       });
 
+  nb::class_<PyMemory>(m, "ContactMemory",
+                       "The contact set a pair's last query kept (kcbp.collide(..., memory=mem)), for its next query along\n"
+                       "the same motion: a resting contact with many nearly equally deep points (a ball on a ring) then keeps\n"
+                       "its contacts instead of re-choosing them at every query. Unlike a Cache it changes answers: they\n"
+                       "depend on the memory as well as the pose (kcbp_core/include/kcbp/collide.h, ContactMemory). One\n"
+                       "memory per pair of shapes.")
+      .def(nb::init<>())
+      .def_prop_ro("count", [](PyMemory& mem) {
+        std::lock_guard<std::mutex> lock(mem.busy);
+        return mem.memory.count;
+      }, "contacts remembered")
+      .def("clear", [](PyMemory& mem) {
+        std::lock_guard<std::mutex> lock(mem.busy);
+        mem.memory.count = 0;
+      })
+      .def("__repr__", [](PyMemory& mem) {
+        std::lock_guard<std::mutex> lock(mem.busy);
+        return "<kcbp.ContactMemory " + std::to_string(mem.memory.count) + " contacts>";
+      });
+
   m.def("_collide",
         [](const PyMesh& a, const Mat3& rot_a, const Vec3& pos_a, std::variant<const PyMesh*, const Primitive*> b,
-           const Mat3& rot_b, const Vec3& pos_b, double margin, int max_contacts, bool pairs, bool boolean_only, PyCache* cache) {
+           const Mat3& rot_b, const Vec3& pos_b, double margin, int max_contacts, bool pairs, bool boolean_only, PyCache* cache,
+           PyMemory* memory) {
           const Pose pa = to_pose(rot_a, pos_a, "pose_a");
           const Pose pb = to_pose(rot_b, pos_b, "pose_b");
           CollideOptions o;
@@ -173,22 +200,26 @@ void bind_collide(nb::module_& m) {
             throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
           // Taken after the GIL is released: a thread waiting for the cache never holds up its holder.
           auto hold_cache = [&] { return cache ? std::unique_lock<std::mutex>(cache->busy) : std::unique_lock<std::mutex>(); };
+          auto hold_memory = [&] { return memory ? std::unique_lock<std::mutex>(memory->busy) : std::unique_lock<std::mutex>(); };
+          ContactMemory* mem = memory ? &memory->memory : nullptr;
           if (const PyMesh* const* mb = std::get_if<const PyMesh*>(&b)) {
             std::shared_ptr<const MeshBvh> keep_b = (*mb)->bvh;
             nb::gil_scoped_release release;
             const auto lock = hold_cache();
-            collide(*keep_a, pa, *keep_b, pb, o, out->r, cache ? cache->for_pair(keep_a, keep_b) : nullptr);
+            const auto lock_memory = hold_memory();
+            collide(*keep_a, pa, *keep_b, pb, o, out->r, cache ? cache->for_pair(keep_a, keep_b) : nullptr, mem);
           } else {
             const Primitive prim = *std::get<const Primitive*>(b);
             nb::gil_scoped_release release;
             const auto lock = hold_cache();
-            collide(*keep_a, pa, prim, pb, o, out->r, cache ? cache->for_pair(keep_a, nullptr) : nullptr);
+            const auto lock_memory = hold_memory();
+            collide(*keep_a, pa, prim, pb, o, out->r, cache ? cache->for_pair(keep_a, nullptr) : nullptr, mem);
           }
           return out.release();
         },
         nb::arg("mesh_a"), nb::arg("rot_a"), nb::arg("pos_a"), nb::arg("b"), nb::arg("rot_b"), nb::arg("pos_b"),
         nb::arg("margin") = 0.0, nb::arg("max_contacts") = 4, nb::arg("pairs") = false, nb::arg("boolean_only") = false,
-        nb::arg("cache").none() = nb::none(), nb::rv_policy::take_ownership);
+        nb::arg("cache").none() = nb::none(), nb::arg("memory").none() = nb::none(), nb::rv_policy::take_ownership);
 }
 
 }  // namespace kcbp::py

@@ -156,6 +156,56 @@ def test_a_cache_gives_the_plain_answers_along_a_trajectory():
         kcbp.collide(ring, None, ball, None, cache="yes")
 
 
+def _same_set(x, y, tol=1e-4):
+    return len(x) == len(y) and all(np.min(np.linalg.norm(y.pos - p, axis=1)) < tol for p in x.pos)
+
+
+def test_a_contact_memory_keeps_a_resting_ring_set_and_gives_way_to_depth():
+    """The scene's ball seated on the torus ring, jittered by micrometres and microradians at every
+    query as a resting body is: re-chosen each query its 4 contacts change (the ring's candidates
+    are nearly equally deep), with a ContactMemory they stay."""
+    ring, ball, seat = _ring_and_ball()
+    rng = np.random.default_rng(4)
+    memory = kcbp.ContactMemory()
+    assert memory.count == 0 and "0 contacts" in repr(memory)
+    changes_plain = changes_memory = 0
+    prev_plain = prev_memory = None
+    for i in range(60):
+        a = 2e-6 * rng.standard_normal()
+        pose_b = (np.array([seat - 0.0003, 0.0003, 0]) + 1e-7 * rng.standard_normal(3), [np.cos(a), 0, np.sin(a), 0])
+        plain = kcbp.collide(ring, None, ball, pose_b)
+        kept = kcbp.collide(ring, None, ball, pose_b, memory=memory)
+        assert len(plain) == len(kept) == 4 and memory.count == 4
+        assert kept.dist.min() <= 0.8 * plain.dist.min() < 0  # never shallower than the deepest allows
+        if i:
+            changes_plain += not _same_set(plain, prev_plain)
+            changes_memory += not _same_set(kept, prev_memory)
+        prev_plain, prev_memory = plain, kept
+    assert changes_plain > 5, "without memory the ring's set changes (the case the memory is for)"
+    assert changes_memory == 0
+    # Pushed 2 mm sideways, one side of the ring much deeper: the kept set still holds a contact
+    # within 0.8 of the deepest depth. Moved 8 mm, farther than a remembered contact may move
+    # (1% of the ball's size), the answer is the plain one.
+    pushed = ([seat - 0.0003, 0.002, 0], [1, 0, 0, 0])
+    plain = kcbp.collide(ring, None, ball, pushed)
+    kept = kcbp.collide(ring, None, ball, pushed, memory=memory)
+    assert plain.dist[0] < 2 * prev_plain.dist.min() and kept.dist.min() <= 0.8 * plain.dist[0]
+    far = ([seat - 0.0003, 0.008, 0], [1, 0, 0, 0])
+    plain = kcbp.collide(ring, None, ball, far)
+    kept = kcbp.collide(ring, None, ball, far, memory=memory)
+    np.testing.assert_array_equal(plain.pos, kept.pos)
+    np.testing.assert_array_equal(plain.dist, kept.dist)
+    # Apart: nothing, and nothing remembered; clear() empties it too.
+    assert len(kcbp.collide(ring, None, ball, ([seat + 0.01, 0, 0], [1, 0, 0, 0]), memory=memory)) == 0
+    assert memory.count == 0
+    kcbp.collide(ring, None, ball, far, memory=memory)
+    assert memory.count > 0
+    memory.clear()
+    assert memory.count == 0
+    with pytest.raises(TypeError, match="memory must be a kcbp.ContactMemory"):
+        kcbp.collide(ring, None, ball, None, memory=kcbp.Cache())
+
+
 def test_one_cache_shared_by_threads_stays_correct():
     ring, ball, seat = _ring_and_ball()
     seat -= 0.0005
