@@ -11,15 +11,20 @@
 // deeper one has appeared), the plain reduction decides, and its deepest-first choice starts a
 // new memory.
 //
-// Measured (python, 1000 steps after 3000, contact sets compared at 0.1 mm): the mesh ball on the
-// torus ring changed its set at 0 steps (300 of 500 without memory), its largest |qvel| 9e-4
-// (2e-2); the mug on its hook 0 (162 of 500), the nut on its bolt 50 of 1000 (43 of 500). The bowl
-// stack is helped only while it is still: later its upper bowl rocks between two poses whose
-// candidates differ (one vertex 0.6 mm deep comes and goes), and the set changes at 200-400 of
-// 1000 steps as before. Tried and dropped: thresholds relative to each patch's own deepest, and a
-// check that every patch about as deep as the deepest keeps a contact (the ball's ring set
-// changed at 70 and 590 of 1000 steps); keeping every remembered contact however shallow and
-// swapping in the deepest candidate for the kept one nearest it (the ball rocked at 0.8 rad/s).
+// Measured (1000 steps after 5 s, contact sets compared at 0.1 mm, memory off / on): the mesh ball
+// on the torus ring changed its set at 554 / 0 steps, |qvel| median 7.8e-3 / 5e-4; the mug on its
+// hook 309 / 3; the bowl stack 337 / 216 (its upper bowl rocks between two poses whose candidates
+// differ: one vertex 0.6 mm deep comes and goes); the nut on its bolt 18 / 52 (|qvel| max 7e-2 /
+// 6e-3). The price: the ball rocks longer while it settles (up to 0.07 rad/s in its first seconds
+// against 0.045).
+// Tried and dropped: thresholds relative to each patch's own deepest, or a check that every patch
+// about as deep as the deepest keeps a contact (the ball's set then changed at 70 and 590 of 1000
+// steps); keeping every remembered contact however shallow and swapping the deepest candidate in
+// for the kept one nearest to it (the ball rocked at 0.8 rad/s); remembering the shallow contacts
+// the spread added as well (the ball's set changed at 374 of 1000); no memory while the pair moves
+// more than 1e-5 or 1e-4 of its size a step (worse at rest); the deepest candidate always first,
+// then the remembered ones (the ball stopped dead, |qvel| 4e-6, but the nut fell through its
+// bolt's threads: one helical patch, its support lost).
 #include <algorithm>
 #include <cmath>
 #include <vector>
