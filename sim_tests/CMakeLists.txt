@@ -1,5 +1,5 @@
 # Scene tests: MuJoCo models from models/scenes, stepped and checked against geometric answers.
-add_library(kcbp_scene_support STATIC scene_variants.cc reference.cc)
+add_library(kcbp_scene_support STATIC scene_variants.cc reference.cc contact_sets.cc)
 target_include_directories(kcbp_scene_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kcbp_scene_support PUBLIC kcbp_mujoco)
 target_compile_definitions(kcbp_scene_support PRIVATE

@@ -6,7 +6,6 @@
 //
 // usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "contact_sets.h"
 #include "scene_variants.h"
 
 namespace kcbp::sim {
@@ -27,34 +27,6 @@ struct Timing {
   double set_changes = 0;  // percent of steps after the timed ones whose contact set changed
   std::string error;
 };
-
-// The contacts between two geoms that are not planes (the floor's contacts are MuJoCo's own),
-// as positions.
-std::vector<std::array<double, 3>> ObjectContacts(const mjModel* m, const mjData* d) {
-  std::vector<std::array<double, 3>> out;
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    if (m->geom_type[c.geom[0]] == mjGEOM_PLANE || m->geom_type[c.geom[1]] == mjGEOM_PLANE) continue;
-    out.push_back({c.pos[0], c.pos[1], c.pos[2]});
-  }
-  return out;
-}
-
-// Whether a step changed the contact set: another count, or a contact with none of the previous
-// step's within 0.1 mm. A resting object should keep its set (its contacts move with the pose,
-// by far less than that); one that alternates between sets rocks.
-bool SetChanged(const std::vector<std::array<double, 3>>& before, const std::vector<std::array<double, 3>>& now) {
-  if (before.size() != now.size()) return true;
-  for (const auto& p : now) {
-    bool matched = false;
-    for (const auto& q : before) {
-      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-      matched = matched || dx * dx + dy * dy + dz * dz <= 1e-8;
-    }
-    if (!matched) return true;
-  }
-  return false;
-}
 
 // Warm up into contact (the first `settle` seconds), then time `steps` steps; scenes with
 // actuators follow their script (ScriptedControls) throughout.
@@ -71,12 +43,12 @@ Timing Measure(const std::string& path, Variant variant, bool decomposition, dou
   t.step_us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
   t.ncon = d->ncon;
   // Untimed: how often the contact set changes from step to step, over as many steps again.
-  std::vector<std::array<double, 3>> before = ObjectContacts(m.get(), d.get());
+  ContactPoints before = ObjectContacts(m.get(), d.get());
   int changed = 0;
   for (int i = 0; i < steps; ++i) {
     ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
-    std::vector<std::array<double, 3>> now = ObjectContacts(m.get(), d.get());
-    changed += SetChanged(before, now);
+    ContactPoints now = ObjectContacts(m.get(), d.get());
+    changed += ContactSetChanged(before, now);
     before.swap(now);
   }
   t.set_changes = 100.0 * changed / std::max(1, steps);

@@ -1,40 +1,18 @@
 // Contact sets at rest (kcbp::ContactMemory, kept in mjData's plugin_state): a resting object keeps
 // its contacts from step to step, and the memory behaves as MuJoCo state (saved and restored with
 // mj_getState / mj_setState, cleared by mj_resetData, untouched by mj_forward).
-#include <array>
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "contact_sets.h"
 #include "fixture.h"
 
 namespace kcbp::sim {
 namespace {
 
 using ContactSetTest = MujocoTest;
-
-// The contacts between the two objects (not the floor's) as positions.
-std::vector<std::array<double, 3>> ObjectContacts(const mjModel* m, const mjData* d) {
-  std::vector<std::array<double, 3>> out;
-  for (int i = 0; i < d->ncon; ++i) {
-    const mjContact& c = d->contact[i];
-    if (m->geom_type[c.geom[0]] == mjGEOM_PLANE || m->geom_type[c.geom[1]] == mjGEOM_PLANE) continue;
-    out.push_back({c.pos[0], c.pos[1], c.pos[2]});
-  }
-  return out;
-}
-
-// Another count, or a contact with none of the other set's within 0.1 mm.
-bool Changed(const std::vector<std::array<double, 3>>& a, const std::vector<std::array<double, 3>>& b) {
-  if (a.size() != b.size()) return true;
-  for (const auto& p : a) {
-    bool matched = false;
-    for (const auto& q : b) matched = matched || std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]) <= 1e-4;
-    if (!matched) return true;
-  }
-  return false;
-}
 
 struct Rest {
   int changes = 0;      // steps whose contact set differs from the step before
@@ -45,11 +23,11 @@ struct Rest {
 Rest MeasureRest(const mjModel* m, mjData* d) {
   while (d->time < 5.0) mj_step(m, d);
   Rest r;
-  std::vector<std::array<double, 3>> before = ObjectContacts(m, d);
+  ContactPoints before = ObjectContacts(m, d);
   while (d->time < 6.0) {
     mj_step(m, d);
-    std::vector<std::array<double, 3>> now = ObjectContacts(m, d);
-    r.changes += Changed(before, now);
+    ContactPoints now = ObjectContacts(m, d);
+    r.changes += ContactSetChanged(before, now);
     before.swap(now);
     for (int i = 0; i < m->nv; ++i) r.fastest = std::max(r.fastest, std::fabs(d->qvel[i]));
   }

@@ -1,0 +1,28 @@
+#include "contact_sets.h"
+
+namespace kcbp::sim {
+
+ContactPoints ObjectContacts(const mjModel* m, const mjData* d) {
+  ContactPoints out;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (m->geom_type[c.geom[0]] == mjGEOM_PLANE || m->geom_type[c.geom[1]] == mjGEOM_PLANE) continue;
+    out.push_back({c.pos[0], c.pos[1], c.pos[2]});
+  }
+  return out;
+}
+
+bool ContactSetChanged(const ContactPoints& before, const ContactPoints& now) {
+  if (before.size() != now.size()) return true;
+  for (const auto& p : now) {
+    bool matched = false;
+    for (const auto& q : before) {
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      matched = matched || dx * dx + dy * dy + dz * dz <= 1e-8;
+    }
+    if (!matched) return true;
+  }
+  return false;
+}
+
+}  // namespace kcbp::sim
