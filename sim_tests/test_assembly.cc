@@ -1,4 +1,5 @@
 // Assembly-like scenes: a peg through its hole, a nut on its bolt's thread, nested bowls.
+#include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -68,26 +69,25 @@ void BowlRises(const mjModel* m, const mjData* d, double rise[2]) {
   }
 }
 
-TEST_F(AssemblyTest, BowlsNest) {
-  ModelPtr m = Scene("bowl_stack.xml");
-  ASSERT_TRUE(m);
+// The stack's two rises after 2 s (NaN, which fails every comparison, where the scene did not compile).
+std::array<double, 2> RisesAfterTwoSeconds(ModelPtr m) {
+  std::array<double, 2> rise{NAN, NAN};
+  if (!m) return rise;
   DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
-  double rise[2];
-  BowlRises(m.get(), d.get(), rise);
-  for (double r : rise) {
+  while (d->time < 2.0) mj_step(m.get(), d.get());
+  BowlRises(m.get(), d.get(), rise.data());
+  return rise;
+}
+
+TEST_F(AssemblyTest, BowlsNest) {
+  for (double r : RisesAfterTwoSeconds(Scene("bowl_stack.xml"))) {
     EXPECT_GT(r, 0.0);
     EXPECT_LT(r, 0.0766 / 2);
   }
 }
 
 TEST_F(AssemblyTest, HullStacksBowlsRimOnRim) {
-  ModelPtr m = Scene("bowl_stack.xml", Variant::kHull);
-  ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
-  double rise[2];
-  BowlRises(m.get(), d.get(), rise);
+  const std::array<double, 2> rise = RisesAfterTwoSeconds(Scene("bowl_stack.xml", Variant::kHull));
   EXPECT_GT(std::max(rise[0], rise[1]), 0.0766 / 2);
 }
 
@@ -95,13 +95,7 @@ TEST_F(AssemblyTest, HullStacksBowlsRimOnRim) {
 // partly: its pieces are thicker than the bowl's wall, and each bowl rests 47 mm above the one
 // below (measured), where kcbp's rest 25 mm above.
 TEST_F(AssemblyTest, DecompositionStacksBowlsOverHalfABowlApart) {
-  ModelPtr m = Scene("bowl_stack_decomposition.xml");
-  ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
-  double rise[2];
-  BowlRises(m.get(), d.get(), rise);
-  for (double r : rise) EXPECT_GT(r, 0.0766 / 2);
+  for (double r : RisesAfterTwoSeconds(Scene("bowl_stack_decomposition.xml"))) EXPECT_GT(r, 0.0766 / 2);
 }
 
 }  // namespace
