@@ -3,6 +3,8 @@
 // with and without kcbp, with MuJoCo's asset cache warm and cold. Prints one table and the
 // ratios the issue targets. set_change% is how often the contacts between objects (not the
 // floor's) changed from one step to the next after the timed steps: a resting scene's should be 0.
+// rest_us times the same number of steps again once every scene is at rest (from 5 s on; not with
+// --quick), where the first timing may still catch an object rocking into place.
 //
 // usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
 #include <algorithm>
@@ -25,12 +27,18 @@ struct Timing {
   double compile_ms = 0, step_us = 0;
   int ncon = 0;
   double set_changes = 0;  // percent of steps after the timed ones whose contact set changed
+  double rest_us = -1;     // step time once at rest (after kRestAfter seconds), where measured
   std::string error;
 };
 
+// Seconds of simulated time after which every scene has come to rest (the ball in the torus
+// rocks for its first 3 s with the contact memory): the second, "at rest" timing starts there.
+constexpr double kRestAfter = 5.0;
+
 // Warm up into contact (the first `settle` seconds), then time `steps` steps; scenes with
-// actuators follow their script (ScriptedControls) throughout.
-Timing Measure(const std::string& path, Variant variant, bool decomposition, double settle, int steps) {
+// actuators follow their script (ScriptedControls) throughout. With `at_rest`, `steps` more are
+// timed from kRestAfter seconds on.
+Timing Measure(const std::string& path, Variant variant, bool decomposition, double settle, int steps, bool at_rest = false) {
   Timing t;
   double compile_s = 0;
   ModelPtr m = LoadScene(path, decomposition ? Variant::kKcbp : variant, &t.error, &compile_s);
@@ -52,6 +60,12 @@ Timing Measure(const std::string& path, Variant variant, bool decomposition, dou
     before.swap(now);
   }
   t.set_changes = 100.0 * changed / std::max(1, steps);
+  if (at_rest) {
+    while (d->time < kRestAfter) ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
+    const auto rest_start = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
+    t.rest_us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - rest_start).count() / steps;
+  }
   t.ok = true;
   return t;
 }
@@ -116,7 +130,7 @@ int main(int argc, char** argv) {
   if (quick) steps = std::max(20, steps / 10);
   LoadKcbpPlugin();
 
-  std::printf("%-18s %-14s %11s %11s %6s %12s\n", "scene", "variant", "compile_ms", "step_us", "ncon", "set_change%");
+  std::printf("%-18s %-14s %11s %11s %6s %12s %11s\n", "scene", "variant", "compile_ms", "step_us", "ncon", "set_change%", "rest_us");
   std::vector<std::string> ratios;
   for (const Scene& s : scenes) {
     std::string path = ScenePath(s.file);
@@ -124,14 +138,16 @@ int main(int argc, char** argv) {
     // that both timed compiles see it warm. kcbp's own build cache stays cold for its first
     // compile (the hull variant has no kcbp instance, so it builds nothing).
     Measure(path, Variant::kHull, false, 0.0, 1);
-    Timing kcbp = Measure(path, Variant::kKcbp, false, s.settle, steps);
-    Timing hull = Measure(path, Variant::kHull, false, s.settle, steps);
-    Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5));
+    Timing kcbp = Measure(path, Variant::kKcbp, false, s.settle, steps, !quick);
+    Timing hull = Measure(path, Variant::kHull, false, s.settle, steps, !quick);
+    Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5), !quick);
     Timing dec;
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
     const double cold_kcbp = ColdCompileMs(path, Variant::kKcbp), cold_hull = ColdCompileMs(path, Variant::kHull);
     auto row = [&](const char* name, const Timing& t) {
-      if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes);
+      if (t.ok && t.rest_us >= 0)
+        std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11.1f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes, t.rest_us);
+      else if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11s\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes, "-");
       else std::printf("%-18s %-14s failed: %s\n", s.file, name, t.error.c_str());
     };
     row("kcbp", kcbp);
@@ -152,6 +168,14 @@ int main(int argc, char** argv) {
       if (dec.ok) {
         std::snprintf(line, sizeof line, "  step decomposition/kcbp %5.2fx", dec.step_us / kcbp.step_us);
         r += line;
+      }
+      if (kcbp.rest_us > 0 && hull.rest_us > 0) {
+        std::snprintf(line, sizeof line, "  at rest: kcbp/hull %6.2fx", kcbp.rest_us / hull.rest_us);
+        r += line;
+        if (sdf.ok && sdf.rest_us > 0) {
+          std::snprintf(line, sizeof line, " sdf/kcbp %6.1fx", sdf.rest_us / kcbp.rest_us);
+          r += line;
+        }
       }
       ratios.push_back(r);
     }
