@@ -173,12 +173,13 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   b.length_scale = diag > 0 ? diag : std::max(max_abs, 1.0);  // a mesh of one repeated point still gets a scale
   b.cull_slop = kCullSlop * (b.length_scale + max_abs);
 
-  b.triangle_normals.resize(nt);
+  b.triangle_normals.resize(nt), b.triangle_cross.resize(nt);
   for (size_t t = 0; t < nt; ++t) {
     const auto& tri = b.triangles[t];
     const glm::dvec3 n = glm::cross(b.vertices[tri[1]] - b.vertices[tri[0]], b.vertices[tri[2]] - b.vertices[tri[0]]);
     const double len = glm::length(n);
     b.triangle_normals[t] = len > 0 ? n / len : glm::dvec3(0.0);  // len > 0 guards; zero-area keeps 0
+    b.triangle_cross[t] = n;
   }
   build_adjacency(b);
 

@@ -228,7 +228,7 @@ struct Query {
   bool exact_pair(uint32_t ta_id, const Tri& ta, uint32_t tb_id, const Tri& tb) {
     ++stats.triangle_tests;
     TriTriOutput seg;
-    if (tri_tri_intersect(ta, tb, &seg)) {
+    if (tri_tri_intersect(ta, a.triangle_cross[ta_id], tb, &seg)) {
       pairs.push_back({ta_id, tb_id, seg.p, seg.q});
       track = false;  // a contact: no separation to prove
       return o.boolean_only;

@@ -79,12 +79,15 @@ bool coplanar_overlap(const Tri& a, const Tri& b, const dvec3& n, TriTriOutput* 
 }  // namespace
 
 bool tri_tri_intersect(const Tri& a, const Tri& b, TriTriOutput* out) {
+  return tri_tri_intersect(a, cross(a.v[1] - a.v[0], a.v[2] - a.v[0]), b, out);
+}
+
+bool tri_tri_intersect(const Tri& a, const dvec3& na, const Tri& b, TriTriOutput* out) {
   const dvec3 nb = cross(b.v[1] - b.v[0], b.v[2] - b.v[0]);
   if (is_zero(nb)) return false;
   double da[3];
   for (int i = 0; i < 3; ++i) da[i] = dot(nb, a.v[i] - b.v[0]);
   if ((da[0] > 0 && da[1] > 0 && da[2] > 0) || (da[0] < 0 && da[1] < 0 && da[2] < 0)) return false;
-  const dvec3 na = cross(a.v[1] - a.v[0], a.v[2] - a.v[0]);
   if (is_zero(na)) return false;
   double db[3];
   for (int i = 0; i < 3; ++i) db[i] = dot(na, b.v[i] - a.v[0]);

@@ -41,6 +41,8 @@ class MeshBvh {
   std::vector<glm::dvec3> vertices;                // (V)
   std::vector<std::array<uint32_t, 3>> triangles;  // (T)
   std::vector<glm::dvec3> triangle_normals;        // (T) unit outward (right-hand rule); zero for a zero-area triangle
+  std::vector<glm::dvec3> triangle_cross;          // (T) cross(v1 - v0, v2 - v0), unnormalised: the plane tri_tri_intersect
+                                                   //     would compute for a triangle in its own frame, bit for bit
   // Vertex adjacency over vertices welded by exact position (so soups and duplicated seams
   // connect): neighbours of v are adj[adj_begin[v] .. adj_begin[v + 1]).
   std::vector<uint32_t> weld;       // (V) representative vertex of each vertex's position

@@ -22,6 +22,10 @@ struct TriTriOutput {
 // True when the closed triangles share a point. Plane-side signs are exact double products;
 // a vertex exactly on the other plane counts as touching.
 bool tri_tri_intersect(const Tri& a, const Tri& b, TriTriOutput* out = nullptr);
+// The same, with a's plane normal given: a_cross = cross(a.v[1] - a.v[0], a.v[2] - a.v[0]), as
+// the plain overload computes it (the answer is then bit for bit that one's). The mesh-mesh query
+// passes A's precomputed ones (MeshBvh::triangle_cross): A's triangles are in their own frame.
+bool tri_tri_intersect(const Tri& a, const glm::dvec3& a_cross, const Tri& b, TriTriOutput* out = nullptr);
 
 // Closest point on triangle t to p (Ericson, Real-Time Collision Detection, 5.1.5).
 glm::dvec3 closest_on_triangle(const glm::dvec3& p, const Tri& t);
