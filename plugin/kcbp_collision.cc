@@ -39,7 +39,7 @@ void KcbpCollision::AdvanceMemory(mjtNum* state, mjtNum time, mjtNum timestep) {
     mjtNum* now = state + s * kMemorySlotSize;
     const bool this_step = next[0] >= 0 && next[kMemorySlotSize] >= start && next[kMemorySlotSize] <= end;
     if (this_step) std::copy(next, next + kMemorySlotSize, now);
-    else std::fill(now, now + kMemorySlotSize, 0.0);
+    else if (now[0] != 0) std::fill(now, now + kMemorySlotSize, 0.0);  // an empty slot is all zero already (slots are written whole)
     next[0] = -1;
   }
 }
