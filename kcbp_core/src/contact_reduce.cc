@@ -8,6 +8,7 @@
 #include "collide_internal.h"
 #include "kcbp/contacts.h"
 #include "kcbp/gjk.h"
+#include "thread_scratch.h"
 
 namespace kcbp {
 namespace {
@@ -32,6 +33,17 @@ namespace {
 // triangle: the candidate itself; a box face on a mesh face: the face's middle, not a corner).
 // Returns false where no single direction clears them (pressed from opposite sides) or it would
 // take over 4 times the deepest depth: the caller keeps the deepest.
+struct ClearingScratch {
+  struct Group {
+    const ContactCandidate* first;
+    double depth = 0, weight = 0;
+    glm::dvec3 pos{0.0};
+  };
+  std::vector<uint32_t> by_group;
+  std::vector<Group> groups;
+  std::vector<glm::dvec3> v;
+};
+
 bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepest, double tolerance, Contact& out) {
   const Contact& d0 = cands[deepest].contact;
   if (!(d0.dist < 0)) return false;  // nothing penetrates: the nearest is the answer
@@ -53,14 +65,12 @@ bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepe
       return true;
     }
   }
-  struct Group {
-    const ContactCandidate* first;
-    double depth = 0, weight = 0;
-    glm::dvec3 pos{0.0};
-  };
   // Sorted by patch and normal, a group's members are adjacent (a primitive pair has hundreds of
-  // groups: no search among them).
-  std::vector<uint32_t> by_group;
+  // groups: no search among them). Scratch per thread: a ball resting in a bowl takes this path at
+  // every step.
+  ClearingScratch& scratch = detail::thread_scratch<ClearingScratch>();
+  std::vector<uint32_t>& by_group = scratch.by_group;
+  by_group.clear();
   for (uint32_t i = 0; i < cands.size(); ++i)
     if (cands[i].contact.dist < 0) by_group.push_back(i);
   auto key = [&](uint32_t i) {
@@ -68,20 +78,22 @@ bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepe
     return std::make_tuple(cands[i].patch, n.x, n.y, n.z);
   };
   std::sort(by_group.begin(), by_group.end(), [&](uint32_t i, uint32_t j) { return key(i) < key(j) || (key(i) == key(j) && i < j); });
-  std::vector<Group> groups;
+  std::vector<ClearingScratch::Group>& groups = scratch.groups;
+  groups.clear();
   int deepest_group = -1;
   for (size_t k = 0; k < by_group.size(); ++k) {
     const uint32_t i = by_group[k];
-    if (k == 0 || key(i) != key(by_group[k - 1])) groups.push_back(Group{&cands[i]});
-    Group& G = groups.back();
+    if (k == 0 || key(i) != key(by_group[k - 1])) groups.push_back(ClearingScratch::Group{&cands[i]});
+    ClearingScratch::Group& G = groups.back();
     const double d = -cands[i].contact.dist;
     G.depth = std::max(G.depth, d), G.weight += d, G.pos += cands[i].contact.pos * d;
     if (i == deepest) deepest_group = static_cast<int>(groups.size() - 1);
   }
-  for (Group& g : groups) g.pos /= g.weight;  // weight > 0: every member penetrates
-  const Group& g0 = groups[deepest_group];    // `deepest` penetrates, so it joined a group
-  std::vector<glm::dvec3> v;  // the groups' clearing vectors
-  for (const Group& g : groups) v.push_back(g.first->contact.normal / g.depth);
+  for (ClearingScratch::Group& g : groups) g.pos /= g.weight;  // weight > 0: every member penetrates
+  const ClearingScratch::Group& g0 = groups[deepest_group];    // `deepest` penetrates, so it joined a group
+  std::vector<glm::dvec3>& v = scratch.v;  // the groups' clearing vectors
+  v.clear();
+  for (const ClearingScratch::Group& g : groups) v.push_back(g.first->contact.normal / g.depth);
   GjkInput in;
   in.initial_direction = d0.normal / g0.depth;
   in.separation = INFINITY;  // the distance itself, not a bound
