@@ -199,20 +199,21 @@ void bind_collide(nb::module_& m) {
           if (const Primitive* const* pb = std::get_if<const Primitive*>(&b); pb && !*pb)
             throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
           // Taken after the GIL is released: a thread waiting for the cache never holds up its holder.
-          auto hold_cache = [&] { return cache ? std::unique_lock<std::mutex>(cache->busy) : std::unique_lock<std::mutex>(); };
-          auto hold_memory = [&] { return memory ? std::unique_lock<std::mutex>(memory->busy) : std::unique_lock<std::mutex>(); };
+          auto hold = [](std::mutex* busy) { return busy ? std::unique_lock<std::mutex>(*busy) : std::unique_lock<std::mutex>(); };
+          std::mutex* cache_busy = cache ? &cache->busy : nullptr;
+          std::mutex* memory_busy = memory ? &memory->busy : nullptr;
           ContactMemory* mem = memory ? &memory->memory : nullptr;
           if (const PyMesh* const* mb = std::get_if<const PyMesh*>(&b)) {
             std::shared_ptr<const MeshBvh> keep_b = (*mb)->bvh;
             nb::gil_scoped_release release;
-            const auto lock = hold_cache();
-            const auto lock_memory = hold_memory();
+            const auto lock = hold(cache_busy);
+            const auto lock_memory = hold(memory_busy);
             collide(*keep_a, pa, *keep_b, pb, o, out->r, cache ? cache->for_pair(keep_a, keep_b) : nullptr, mem);
           } else {
             const Primitive prim = *std::get<const Primitive*>(b);
             nb::gil_scoped_release release;
-            const auto lock = hold_cache();
-            const auto lock_memory = hold_memory();
+            const auto lock = hold(cache_busy);
+            const auto lock_memory = hold(memory_busy);
             collide(*keep_a, pa, prim, pb, o, out->r, cache ? cache->for_pair(keep_a, nullptr) : nullptr, mem);
           }
           return out.release();
