@@ -115,6 +115,28 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (const auto& c : remembered.contacts)
         if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || std::fabs(glm::length(c.normal) - 1.0) > 1e-6)
           __builtin_trap();
+      // Persistence at the nudged pose: carried contacts are the memory's, within the cap and the
+      // margin, finite, and cost no more depth than the memory may plus the carried motion.
+      kcbp::CollideOptions persist = o;
+      persist.persist = 3e-5;
+      kcbp::Pose moved = pb;
+      moved.translation += glm::dvec3(std::isfinite(nudge) ? 1e-3 * nudge : 0.0);
+      const int remembered_count = memory.count;
+      kcbp::CollideResult carried, plain_moved;
+      o.persist = 0;
+      query(moved, plain_moved, nullptr);
+      o = persist;
+      query(moved, carried, nullptr, &memory);
+      if (static_cast<int>(carried.contacts.size()) > o.max_contacts) __builtin_trap();
+      if (carried.stats.from_contact_memory && static_cast<int>(carried.contacts.size()) > remembered_count) __builtin_trap();
+      for (const auto& c : carried.contacts)
+        if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || std::fabs(glm::length(c.normal) - 1.0) > 1e-6 ||
+            c.dist > o.margin + 1e-9)
+          __builtin_trap();
+      if (carried.stats.from_contact_memory && !plain_moved.contacts.empty() && plain_moved.contacts[0].dist < 0 &&
+          (carried.contacts.empty() || !(carried.contacts[0].dist <= 0.8 * plain_moved.contacts[0].dist + 1e-3)))
+        __builtin_trap();
+      o.persist = 0;
     }
   } catch (const kcbp::InputError&) {
     return 0;

@@ -100,6 +100,7 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   CollideOptions options;
   options.margin = margin;
   options.max_contacts = cap;
+  options.persist = config.persist;  // acts only with the pair's memory
   // Per thread: scratch that keeps its capacity, and the coherence caches (coherence_cache.h: a
   // cached answer is exactly what the query would return).
   thread_local CollideResult result;

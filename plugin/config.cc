@@ -1,6 +1,7 @@
 #include "config.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
@@ -70,6 +71,20 @@ struct Field {
     return Fail(key, must, text);
   }
 
+  // A finite number in [lo, hi]. Empty text keeps *value.
+  bool Double(const char* key, double lo, double hi, double* value) const {
+    std::string text = Raw(key);
+    if (text.empty()) return true;
+    char range[96];
+    std::snprintf(range, sizeof range, "a number in [%g, %g]", lo, hi);
+    errno = 0;
+    char* end = nullptr;
+    const double parsed = std::strtod(text.c_str(), &end);
+    if (errno != 0 || end == text.c_str() || *end != '\0' || !(parsed >= lo && parsed <= hi)) return Fail(key, range, text);
+    *value = parsed;
+    return true;
+  }
+
   bool Bool(const char* key, bool* value) const {
     std::string text = Raw(key);
     if (text.empty()) return true;
@@ -87,8 +102,10 @@ std::string InstanceConfig::BuildKey() const {
 }
 
 std::string InstanceConfig::FullKey() const {
+  char persist_text[32];
+  std::snprintf(persist_text, sizeof persist_text, "%.17g", persist);  // exact: to_string's %f would merge 1e-7 with 0
   return name + "|" + BuildKey() + "|" + std::to_string(maxcontact) + "|" + std::to_string(vis_depth) + "|" +
-         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "");
+         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "") + "|" + persist_text;
 }
 
 bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error) {
@@ -112,6 +129,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
   if (!f.Choice("convex", {"mujoco", "kcbp"}, &config->convex)) return false;
   if (!f.Bool("coherence", &config->coherence)) return false;
   if (!f.Bool("memory", &config->memory)) return false;
+  if (!f.Double("persist", 0.0, 1e-2, &config->persist)) return false;
   return true;
 }
 

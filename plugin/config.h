@@ -9,10 +9,10 @@
 namespace kcbp::plugin {
 
 // Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
-inline constexpr int kNumConfigKeys = 14;
+inline constexpr int kNumConfigKeys = 15;
 inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
     "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex", "coherence",
-    "quality", "memory"};
+    "quality", "memory", "persist"};
 
 struct InstanceConfig {
   std::string name;         // instance name from MJCF, used in every message
@@ -43,6 +43,10 @@ struct InstanceConfig {
   // from step to step where it still holds, in mjData's plugin state; false reduces every step
   // afresh (a resting ring contact then alternates between sets and rocks).
   bool memory = true;
+  // Persistence (kcbp::CollideOptions::persist): with the memory on, a pair that has moved less
+  // than this fraction of its smaller shape's size since its contacts were found carries them
+  // to the new pose instead of querying; 0 queries every step.
+  double persist = 3e-5;
 
   // The build settings only: two geoms whose build keys are equal share one BVH per mesh.
   std::string BuildKey() const;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstring>
 
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
 #include <mujoco/mujoco.h>
 
 namespace kcbp::plugin {
@@ -19,7 +22,32 @@ int InstanceOf(const mjModel* m, int g, int slot) {
   return inst >= 0 && m->plugin[inst] == slot ? inst : -1;
 }
 
-bool MultiContactPrimitive(int type) { return type == mjGEOM_CAPSULE || type == mjGEOM_CYLINDER || type == mjGEOM_BOX; }
+// The primitives kcbp collides with meshes (collision_table.cc). Spheres and ellipsoids, whose cap
+// is one contact, have no contact set to keep, but persistence carries their contact.
+bool Primitive(int type) { return type >= mjGEOM_SPHERE && type <= mjGEOM_BOX; }
+
+// A pose stored as 15 numbers: the higher geom's rotation in the lower's frame (column by column),
+// the higher's origin in the lower's frame, and the lower's origin in the higher's. The core's is
+// B in A's: the same where A is the lower geom, else its inverse, whose translation is stored as
+// it is rather than recomputed, so that a pose read and written back stays bit for bit.
+void ReadPose(const mjtNum* at, bool a_is_lower, glm::dmat3* rotation, glm::dvec3* translation) {
+  glm::dmat3 r;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 3; ++i) r[c][i] = at[3 * c + i];
+  *rotation = a_is_lower ? r : glm::transpose(r);
+  const mjtNum* t = at + (a_is_lower ? 9 : 12);
+  *translation = glm::dvec3(t[0], t[1], t[2]);
+}
+
+void WritePose(const glm::dmat3& rotation, const glm::dvec3& translation, bool a_is_lower, mjtNum* at) {
+  const glm::dmat3 r = a_is_lower ? rotation : glm::transpose(rotation);
+  const glm::dvec3 inverse = -(glm::transpose(rotation) * translation);  // A's origin in B's frame
+  const glm::dvec3& in_lower = a_is_lower ? translation : inverse;
+  const glm::dvec3& in_higher = a_is_lower ? inverse : translation;
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < 3; ++i) at[3 * c + i] = r[c][i];
+  for (int i = 0; i < 3; ++i) at[9 + i] = in_lower[i], at[12 + i] = in_higher[i];
+}
 
 }  // namespace
 
@@ -40,8 +68,7 @@ std::vector<uint64_t> MemoryPairs(const mjModel* m, int instance) {
       const int owner = ih >= 0 ? std::min(ig, ih) : ig;
       if (owner != instance) continue;
       const int tg = m->geom_type[g], th = m->geom_type[h];
-      const bool kinds = (tg == mjGEOM_MESH && (th == mjGEOM_MESH || MultiContactPrimitive(th))) ||
-                         (th == mjGEOM_MESH && MultiContactPrimitive(tg));
+      const bool kinds = (tg == mjGEOM_MESH && (th == mjGEOM_MESH || Primitive(th))) || (th == mjGEOM_MESH && Primitive(tg));
       if (!kinds || m->geom_bodyid[g] == m->geom_bodyid[h]) continue;
       const int lo = std::min(g, h), hi = std::max(g, h);
       const bool filtered = (m->geom_contype[g] & m->geom_conaffinity[h]) || (m->geom_contype[h] & m->geom_conaffinity[g]);
@@ -63,11 +90,22 @@ int MemorySlot(const std::vector<uint64_t>& pairs, int ngeom, int g1, int g2) {
 
 void ReadMemory(const mjtNum* slot, bool a_is_lower, ContactMemory* memory) {
   memory->count = std::clamp(static_cast<int>(slot[0]), 0, ContactMemory::kMax);
+  memory->posed = slot[1] != 0;
+  memory->margin = slot[2];
+  memory->max_contacts = static_cast<int>(slot[3]);
+  ReadPose(slot + 4, a_is_lower, &memory->rotation, &memory->translation);
+  ReadPose(slot + 19, a_is_lower, &memory->last_rotation, &memory->last_translation);
   for (int k = 0; k < memory->count; ++k) {
-    const mjtNum* lower = slot + 1 + 6 * k;
-    const glm::dvec3 p_lower(lower[0], lower[1], lower[2]), p_higher(lower[3], lower[4], lower[5]);
+    const mjtNum* e = slot + kMemoryHeader + kMemoryPerContact * k;
+    const glm::dvec3 p_lower(e[0], e[1], e[2]), p_higher(e[3], e[4], e[5]), n_lower(e[6], e[7], e[8]);
     memory->in_a[k] = a_is_lower ? p_lower : p_higher;
     memory->in_b[k] = a_is_lower ? p_higher : p_lower;
+    // From the lower's frame, lower to higher, to A's frame, A to B.
+    memory->normal[k] = a_is_lower ? n_lower : -(memory->rotation * n_lower);
+    memory->dist[k] = e[9];
+    const int32_t tri_lower = static_cast<int32_t>(e[10]), tri_higher = static_cast<int32_t>(e[11]);
+    memory->tri_a[k] = a_is_lower ? tri_lower : tri_higher;
+    memory->tri_b[k] = a_is_lower ? tri_higher : tri_lower;
   }
 }
 
@@ -76,11 +114,22 @@ void WriteMemory(const ContactMemory& memory, bool a_is_lower, mjtNum* slot) {
   // (stale entries left by an earlier, longer memory would differ from run to run).
   std::fill(slot, slot + kMemorySlotSize, 0.0);
   slot[0] = memory.count;
+  if (memory.count == 0) return;  // nothing to carry: the slot stays as an empty one is
+  slot[1] = memory.posed ? 1 : 0;
+  slot[2] = memory.margin;
+  slot[3] = memory.max_contacts;
+  WritePose(memory.rotation, memory.translation, a_is_lower, slot + 4);
+  WritePose(memory.last_rotation, memory.last_translation, a_is_lower, slot + 19);
   for (int k = 0; k < memory.count; ++k) {
     const glm::dvec3& lower = a_is_lower ? memory.in_a[k] : memory.in_b[k];
     const glm::dvec3& higher = a_is_lower ? memory.in_b[k] : memory.in_a[k];
-    mjtNum* out = slot + 1 + 6 * k;
-    for (int i = 0; i < 3; ++i) out[i] = lower[i], out[3 + i] = higher[i];
+    // A's normal (A to B) in the lower's frame, from lower to higher.
+    const glm::dvec3 n_lower = a_is_lower ? memory.normal[k] : -(glm::transpose(memory.rotation) * memory.normal[k]);
+    mjtNum* e = slot + kMemoryHeader + kMemoryPerContact * k;
+    for (int i = 0; i < 3; ++i) e[i] = lower[i], e[3 + i] = higher[i], e[6 + i] = n_lower[i];
+    e[9] = memory.dist[k];
+    e[10] = a_is_lower ? memory.tri_a[k] : memory.tri_b[k];
+    e[11] = a_is_lower ? memory.tri_b[k] : memory.tri_a[k];
   }
 }
 

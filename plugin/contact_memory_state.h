@@ -19,16 +19,22 @@
 
 namespace kcbp::plugin {
 
-// Per pair: the contact count, then each contact's point in the lower-numbered geom's frame and
-// in the higher-numbered geom's frame.
-inline constexpr int kMemorySlotSize = 1 + 6 * ContactMemory::kMax;
+// Per pair, in the lower-numbered geom's frame ("lower") and the higher's: the contact count, 1
+// where the poses below are set, the margin and cap the contacts were found with, the higher
+// geom's pose in the lower's frame then and at the pair's last query (15 numbers each: rotation
+// column by column, then the translation both ways, contact_memory_state.cc), and per contact its point in the lower's frame and in the
+// higher's, its normal in the lower's frame from lower to higher, its distance, and its
+// triangles of the lower and the higher geom (kcbp::ContactMemory, persistence included).
+inline constexpr int kMemoryHeader = 34;
+inline constexpr int kMemoryPerContact = 12;
+inline constexpr int kMemorySlotSize = kMemoryHeader + kMemoryPerContact * ContactMemory::kMax;
 // Pairs with a memory per instance: beyond these (in geom order), pairs reduce afresh every step.
 inline constexpr size_t kMaxMemoryPairs = 4096;
 
 // The geom pairs whose contact memory instance `instance` keeps, as sorted keys (lower geom id
 // * ngeom + higher): the pairs kcbp may collide for that instance (one of the geoms carries a
-// kcbp.collision instance and this is the lower-numbered one of the two; mesh against mesh,
-// capsule, cylinder or box, whose caps exceed one contact) that can collide (contype/conaffinity
+// kcbp.collision instance and this is the lower-numbered one of the two; mesh against mesh or a
+// primitive) that can collide (contype/conaffinity
 // or an explicit <pair>; not within one body). Empty when the instance's `memory` is off.
 std::vector<uint64_t> MemoryPairs(const mjModel* m, int instance);
 

@@ -139,6 +139,7 @@ int main(int argc, char** argv) {
     // compile (the hull variant has no kcbp instance, so it builds nothing).
     Measure(path, Variant::kHull, false, 0.0, 1);
     Timing kcbp = Measure(path, Variant::kKcbp, false, s.settle, steps, !quick);
+    Timing queried = Measure(path, Variant::kKcbpQueried, false, s.settle, steps, !quick);
     Timing hull = Measure(path, Variant::kHull, false, s.settle, steps, !quick);
     Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5), !quick);
     Timing dec;
@@ -151,6 +152,7 @@ int main(int argc, char** argv) {
       else std::printf("%-18s %-14s failed: %s\n", s.file, name, t.error.c_str());
     };
     row("kcbp", kcbp);
+    row("kcbp_queried", queried);  // persist 0
     row("hull", hull);
     row("sdf", sdf);
     if (s.decomposition) row("decomposition", dec);
@@ -174,6 +176,15 @@ int main(int argc, char** argv) {
         r += line;
         if (sdf.ok && sdf.rest_us > 0) {
           std::snprintf(line, sizeof line, " sdf/kcbp %6.1fx", sdf.rest_us / kcbp.rest_us);
+          r += line;
+        }
+      }
+      if (queried.ok) {
+        // Every step queried (no persistence): the exact path's own figures.
+        std::snprintf(line, sizeof line, "  persist=0: kcbp/hull %6.2fx", queried.step_us / hull.step_us);
+        r += line;
+        if (queried.rest_us > 0 && hull.rest_us > 0) {
+          std::snprintf(line, sizeof line, " at rest %6.2fx", queried.rest_us / hull.rest_us);
           r += line;
         }
       }

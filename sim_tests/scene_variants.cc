@@ -58,6 +58,7 @@ ModelPtr Compile(mjSpec* spec, std::string* error, double* compile_seconds) {
 const char* VariantName(Variant v) {
   switch (v) {
     case Variant::kKcbp: return "kcbp";
+    case Variant::kKcbpQueried: return "kcbp_queried";
     case Variant::kHull: return "hull";
     case Variant::kSdf: return "sdf";
   }
@@ -78,12 +79,27 @@ std::string ScenePath(const std::string& file) { return ModelsDir() + "/scenes/"
 
 ModelPtr LoadScene(const std::string& path, Variant variant, std::string* error, double* compile_seconds) {
   char err[1024] = "";
-  SpecPtr spec(mj_parseXML(path.c_str(), nullptr, err, sizeof err));
+  SpecPtr spec;
+  if (variant == Variant::kKcbpQueried) {
+    // The scene's text with persist 0 on its instance (written <instance name="kcbp"/>).
+    const std::string file = path.substr(path.find_last_of('/') + 1);
+    std::string xml = SceneText(file);
+    const std::string from = "<instance name=\"kcbp\"/>";
+    const size_t at = xml.find(from);
+    if (at == std::string::npos) {
+      if (error) *error = path + ": no <instance name=\"kcbp\"/> to configure";
+      return nullptr;
+    }
+    xml.replace(at, from.size(), "<instance name=\"kcbp\"><config key=\"persist\" value=\"0\"/></instance>");
+    spec.reset(mj_parseXMLString(xml.c_str(), nullptr, err, sizeof err));
+  } else {
+    spec.reset(mj_parseXML(path.c_str(), nullptr, err, sizeof err));
+  }
   if (!spec) {
     if (error) *error = err;
     return nullptr;
   }
-  if (variant != Variant::kKcbp) StripKcbp(spec.get(), variant == Variant::kSdf);
+  if (variant == Variant::kHull || variant == Variant::kSdf) StripKcbp(spec.get(), variant == Variant::kSdf);
   return Compile(spec.get(), error, compile_seconds);
 }
 

@@ -9,7 +9,8 @@
 
 namespace kcbp::sim {
 
-enum class Variant { kKcbp, kHull, kSdf };
+// kKcbpQueried: kcbp with `persist` 0, every step queried (for the benchmark's exact-path figures).
+enum class Variant { kKcbp, kKcbpQueried, kHull, kSdf };
 const char* VariantName(Variant v);
 
 struct ModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };

@@ -29,7 +29,8 @@ TEST_F(ConfigTest, EveryKeyAcceptsAGoodValue) {
       <config key="k" value="14"/> <config key="keep" value="3"/> <config key="grid" value="8"/>
       <config key="leaf" value="8"/> <config key="backend" value="cpu"/> <config key="gl" value="auto"/>
       <config key="maxcontact" value="2"/> <config key="vis_depth" value="3"/>
-      <config key="vis_geom" value="1"/> <config key="verbose" value="0"/>)"),
+      <config key="vis_geom" value="1"/> <config key="verbose" value="0"/> <config key="memory" value="true"/>
+      <config key="persist" value="1e-4"/>)"),
                              &error);
   EXPECT_TRUE(m) << error;
 }
@@ -66,7 +67,13 @@ INSTANTIATE_TEST_SUITE_P(
                       BadValue{"verbose", "yes", "one of 0, 1, true, false"},
                       BadValue{"convex", "hull", "one of mujoco, kcbp"},
                       BadValue{"coherence", "on", "one of 0, 1, true, false"},
-                      BadValue{"quality", "best", "one of low, medium, high"}));
+                      BadValue{"quality", "best", "one of low, medium, high"},
+                      BadValue{"memory", "maybe", "one of 0, 1, true, false"},
+                      BadValue{"persist", "abc", "a number in [0, 0.01]"},
+                      BadValue{"persist", "-1e-5", "a number in [0, 0.01]"},
+                      BadValue{"persist", "0.1", "a number in [0, 0.01]"},
+                      BadValue{"persist", "nan", "a number in [0, 0.01]"},
+                      BadValue{"persist", "1e-5x", "a number in [0, 0.01]"}));
 
 TEST_F(ConfigTest, UnknownKeyIsMujocosCompileError) {
   EXPECT_NE(CompileError(TorusBallXml(R"(<config key="kk" value="1"/>)")), "");

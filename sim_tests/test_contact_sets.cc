@@ -1,6 +1,7 @@
 // Contact sets at rest (kcbp::ContactMemory, kept in mjData's plugin_state): a resting object keeps
 // its contacts from step to step, and the memory behaves as MuJoCo state (saved and restored with
 // mj_getState / mj_setState, cleared by mj_resetData, untouched by mj_forward).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -53,6 +54,96 @@ TEST_F(ContactSetTest, BallOnTorusRingKeepsItsContactSet) {
   const Rest without = MeasureRest(off.get(), d_off.get());
   EXPECT_GT(without.changes, 100) << "the case the memory is for should show without it";
   EXPECT_GT(without.fastest, 4 * with.fastest);
+}
+
+// Persistence (config `persist`, on by default): at rest most steps carry the pair's contacts to
+// the new pose instead of querying, and the ball rests where it rests when every step queries,
+// as still. A carried step shows in the pair's slot (layout: plugin/contact_memory_state.h): the
+// pose its contacts were found at (entries 4-18) stays while its last pose (19-33) moves.
+constexpr int kFoundAt = 4, kLast = 19, kHeader = 34, kSlot = kHeader + 12 * 8;
+struct Carried {
+  int steps = 0;       // steps that carried the contacts
+  double z = 0;        // the ball's height at the end
+  double fastest = 0;  // largest |qvel| entry
+};
+
+Carried MeasureCarried(const mjModel* m, mjData* d) {
+  while (d->time < 5.0) mj_step(m, d);
+  Carried c;
+  std::vector<mjtNum> before(d->plugin_state, d->plugin_state + kHeader);
+  while (d->time < 6.0) {
+    mj_step(m, d);
+    const mjtNum* now = d->plugin_state;
+    const bool found_at_same = std::equal(now + kFoundAt, now + kLast, before.begin() + kFoundAt);
+    const bool last_moved = !std::equal(now + kLast, now + kHeader, before.begin() + kLast);
+    c.steps += now[0] > 0 && found_at_same && last_moved;
+    before.assign(now, now + kHeader);
+    for (int i = 0; i < m->nv; ++i) c.fastest = std::max(c.fastest, std::fabs(d->qvel[i]));
+  }
+  c.z = d->qpos[2];
+  return c;
+}
+
+TEST_F(ContactSetTest, RestingBallCarriesItsContactsAndRestsAsWhenQueried) {
+  ModelPtr m = Scene("ball_torus.xml");
+  ASSERT_TRUE(m);
+  ASSERT_EQ(m->plugin_statenum[0], kSlot) << "one pair, the ball and the ring";
+  DataPtr d(mj_makeData(m.get()));
+  const Carried on = MeasureCarried(m.get(), d.get());
+  std::string error;
+  ModelPtr off_model = LoadSceneWithConfig("ball_torus.xml", "persist", "0", &error);
+  ASSERT_TRUE(off_model) << error;
+  DataPtr d_off(mj_makeData(off_model.get()));
+  const Carried off = MeasureCarried(off_model.get(), d_off.get());
+  EXPECT_GT(on.steps, 400) << "of 500 steps at rest (measured: 497)";
+  EXPECT_EQ(off.steps, 0);
+  EXPECT_NEAR(on.z, off.z, 20e-6);
+  EXPECT_NEAR(on.z, 0.1063, 1e-3) << "the geometric rest height (ball_torus.xml)";
+  EXPECT_LT(on.fastest, 2e-3);
+
+  // Carried steps are MuJoCo state like the rest: a state saved at rest continues bit for bit
+  // in another mjData.
+  DataPtr other(mj_makeData(m.get()));
+  const int size = mj_stateSize(m.get(), mjSTATE_INTEGRATION);
+  std::vector<mjtNum> saved(size), sa(size), sb(size);
+  mj_getState(m.get(), d.get(), saved.data(), mjSTATE_INTEGRATION);
+  mj_setState(m.get(), other.get(), saved.data(), mjSTATE_INTEGRATION);
+  for (int step = 0; step < 300; ++step) {
+    mj_step(m.get(), d.get()), mj_step(m.get(), other.get());
+    mj_getState(m.get(), d.get(), sa.data(), mjSTATE_INTEGRATION);
+    mj_getState(m.get(), other.get(), sb.data(), mjSTATE_INTEGRATION);
+    ASSERT_TRUE(BitIdentical(sa, sb)) << "at step " << step;
+  }
+}
+
+// The same with the slot's frames swapped: a box lid declared before the ring it lies on, so the
+// lower geom of the pair is the primitive and the core's first shape (the mesh) is the higher
+// one. Carried contacts whose normals or poses were mapped wrongly between the two frames would
+// throw the lid off the ring or sink it.
+TEST_F(ContactSetTest, LidDeclaredBeforeItsRingRestsTheSameCarried) {
+  auto xml = [](const char* persist) {
+    return std::string(R"(<mujoco><option timestep="0.002"/>
+      <extension><plugin plugin="kcbp.collision"><instance name="kcbp"><config key="persist" value=")") + persist +
+           R"("/></instance></plugin></extension>
+      <asset><mesh name="torus" builtin="supertorus" params="48 0.4 1 1" scale="0.1 0.1 0.1"/></asset>
+      <worldbody>
+        <body name="lid" pos="0.003 0.002 0.1"><freejoint/>
+          <geom name="lid" type="box" size="0.15 0.15 0.01" mass="0.2"/></body>
+        <body name="ring"><geom name="ring" type="mesh" mesh="torus"><plugin instance="kcbp"/></geom></body>
+      </worldbody></mujoco>)";
+  };
+  std::string error;
+  ModelPtr on = LoadXmlString(xml("3e-5"), &error), off = LoadXmlString(xml("0"), &error);
+  ASSERT_TRUE(on && off) << error;
+  ASSERT_LT(mj_name2id(on.get(), mjOBJ_GEOM, "lid"), mj_name2id(on.get(), mjOBJ_GEOM, "ring"));
+  ASSERT_EQ(on->plugin_statenum[0], kSlot) << "one pair";
+  DataPtr d_on(mj_makeData(on.get())), d_off(mj_makeData(off.get()));
+  const Carried carried = MeasureCarried(on.get(), d_on.get()), queried = MeasureCarried(off.get(), d_off.get());
+  EXPECT_GT(carried.steps, 400) << "of 500 steps at rest";
+  EXPECT_EQ(queried.steps, 0);
+  EXPECT_NEAR(carried.z, queried.z, 20e-6);
+  EXPECT_NEAR(carried.z, 0.05, 1e-3) << "on the ring's top (0.04) by the lid's half thickness, not through it";
+  EXPECT_LT(carried.fastest, 2e-3);
 }
 
 // The integration state (mjSTATE_INTEGRATION: full physics, plugin state included, and the

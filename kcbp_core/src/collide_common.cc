@@ -57,8 +57,14 @@ void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose
     reduce_contacts(candidates, o.max_contacts, spacing, result.contacts);
   if (memory) {
     memory->count = std::min(static_cast<int>(result.contacts.size()), ContactMemory::kMax);
-    for (int k = 0; k < memory->count; ++k)
-      memory->in_a[k] = result.contacts[k].pos, memory->in_b[k] = f.apply_inverse(result.contacts[k].pos);
+    for (int k = 0; k < memory->count; ++k) {
+      const Contact& c = result.contacts[k];
+      memory->in_a[k] = c.pos, memory->in_b[k] = f.apply_inverse(c.pos);
+      memory->normal[k] = c.normal, memory->dist[k] = c.dist, memory->tri_a[k] = c.tri_a, memory->tri_b[k] = c.tri_b;
+    }
+    memory->posed = true, memory->rotation = f.rotation, memory->translation = f.translation;
+    memory->last_rotation = f.rotation, memory->last_translation = f.translation;
+    memory->margin = o.margin, memory->max_contacts = o.max_contacts;
   }
   for (Contact& c : result.contacts) {
     c.pos = pose_a.rotation * c.pos + pose_a.translation;

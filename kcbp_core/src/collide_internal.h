@@ -91,4 +91,11 @@ void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose
 bool remembered_contacts(const std::vector<ContactCandidate>& candidates, int max_contacts, double spacing,
                          const RelativePose& f, double size, const ContactMemory& memory, std::vector<Contact>& out);
 
+// Persistence (CollideOptions::persist, kcbp/collide.h: ContactMemory): where the memory holds
+// contacts found at a pose from which B's points within `reach` of B's origin have since moved
+// less than o.persist x size, with the same margin and cap, writes them carried to pose f into
+// out (world frame) and returns true. contact_memory.cc.
+bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Pose& pose_a, const RelativePose& f,
+                        double reach, double size, CollideResult& out);
+
 }  // namespace kcbp::detail

@@ -395,6 +395,7 @@ struct MeshQueryScratch {
 void check_options(const CollideOptions& o) {
   if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide: margin must be finite and >= 0, got " + std::to_string(o.margin));
   if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
+  if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError("collide: persist must be finite and >= 0, got " + std::to_string(o.persist));
 }
 
 }  // namespace
@@ -410,6 +411,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   const BvhNode& root_b = b.nodes[0];
   const double reach_b = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);  // |x| <= |c| + r over B's points
+  if (detail::persisted_contacts(memory, o, pose_a, f, reach_b, std::min(a.length_scale, b.length_scale), out))
+    return static_cast<int>(out.contacts.size());
   if (cache && !o.boolean_only && cache->apart && cache->a == &a && cache->b == &b) {
     // Apart by more than the margin plus the motion since the certificate: no contact (a NaN
     // motion fails the comparison; relative_pose has refused NaN poses already).

@@ -102,9 +102,12 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   out.stats = QueryStats{};
   if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide: margin must be finite and >= 0");
   if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1");
+  if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError("collide: persist must be finite and >= 0");
   check_primitive(prim);
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, primitive)");
   const double radius = bounding_radius(prim), sep = o.margin + a.cull_slop;
+  if (detail::persisted_contacts(memory, o, pose_a, f, radius, std::min(a.length_scale, 2 * radius), out))
+    return static_cast<int>(out.contacts.size());
   const dvec3 center = f.translation;  // the primitive's origin in A's frame
   const PrimitiveCull cull(a, prim, f);
   const double cull_sep = o.margin * sdf_distance_ratio(prim) + a.cull_slop;

@@ -31,6 +31,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "coherence.h"
 #include "collide_internal.h"
 
 namespace kcbp::detail {
@@ -39,6 +40,9 @@ namespace {
 constexpr double kReach = 0.01;      // how far a remembered contact may have moved, in units of the smaller shape's size
 constexpr double kKeptDepth = 0.5;   // a remembered contact holds on candidates at least this fraction of the deepest's depth
 constexpr double kDeepEnough = 0.8;  // the kept set must hold a contact at least this fraction of the deepest's depth
+// Persistence: a query carries the memory only while the pair moved less than this fraction of
+// the tolerance since the last query (see persisted_contacts).
+constexpr double kPersistStep = 0.1;
 
 }  // namespace
 
@@ -67,6 +71,50 @@ bool remembered_contacts(const std::vector<ContactCandidate>& cands, int max_con
   std::sort(kept.begin(), kept.end(), [&](uint32_t i, uint32_t j) { return deeper_contact(cands[i].contact, cands[j].contact); });
   out.clear();
   for (uint32_t i : kept) out.push_back(cands[i].contact);
+  return true;
+}
+
+// Persistence. A carried contact keeps its normal: the restoring force that a curved contact
+// gets from its normal turning as the shapes roll or slide is missing until the next query, so
+// within the tolerance the pair moves as over a flat. Three rules keep that from driving motion
+// (measured at rest, 1000 steps from 5 s, tolerance 3e-5):
+// - At least two contacts. A lone contact's only restoring force is its normal's turn: the sphere
+//   in the bowl rocked across the tolerance at |qvel| 1.8e-4 against 1.9e-7 when its one contact
+//   was carried. Two or more contacts with different normals restore through their depths.
+// - The pair moved less than a tenth of the tolerance since the last query (a slow pair, not one
+//   crossing the tolerance in a few steps). Without it the ball on the ring kept rocking across
+//   it at |qvel| 2e-2 (8.6e-4 queried every step); with it 1.3e-5.
+// - A tolerance of a few 1e-5 of the smaller size (plugin default 3e-5): from 1e-4 the ball on
+//   the ring rocked at 2e-3 and queried more often than at 3e-5.
+// Measured step at rest, queried every step / carried (tolerance 3e-5): ball on ring 58 / 4.7 us,
+// nut on bolt 1916 / 92 us, mug on peg 10.9 / 5.0 us; the bowl stack keeps moving (no gain).
+bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Pose& pose_a, const RelativePose& f,
+                        double reach, double size, CollideResult& out) {
+  if (!memory || !(o.persist > 0) || o.boolean_only || o.want_pairs) return false;
+  if (!memory->posed || memory->count <= 1 || memory->margin != o.margin || memory->max_contacts != o.max_contacts) return false;
+  if (!(motion_bound(reach, memory->rotation, memory->translation, f.rotation, f.translation) <= o.persist * size)) return false;
+  if (!(motion_bound(reach, memory->last_rotation, memory->last_translation, f.rotation, f.translation) <= kPersistStep * o.persist * size)) return false;
+  memory->last_rotation = f.rotation, memory->last_translation = f.translation;
+  out.contacts.clear();
+  for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
+    // The contact's point on A stays put in A's frame; its point on B moves with B. Their offset
+    // along the normal is the change in distance (zero at the pose they were found at).
+    const glm::dvec3 on_a = memory->in_a[k], on_b = f.apply(memory->in_b[k]);
+    Contact c;
+    c.normal = memory->normal[k];
+    c.dist = memory->dist[k] + glm::dot(on_b - on_a, c.normal);
+    if (!(c.dist <= o.margin)) continue;  // moved out of the margin
+    c.pos = 0.5 * (on_a + on_b);
+    c.tri_a = memory->tri_a[k], c.tri_b = memory->tri_b[k];
+    out.contacts.push_back(c);
+  }
+  std::sort(out.contacts.begin(), out.contacts.end(), deeper_contact);
+  for (Contact& c : out.contacts) {
+    out.intersect = out.intersect || c.dist <= 0;
+    c.pos = pose_a.rotation * c.pos + pose_a.translation;
+    c.normal = pose_a.rotation * c.normal;
+  }
+  out.stats.from_contact_memory = true;
   return true;
 }
 

@@ -270,6 +270,82 @@ TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
   EXPECT_EQ(memory.count, 0);
 }
 
+// Persistence (CollideOptions::persist): a slowly moving pair answers from its memory, each
+// contact carried to the new pose to first order (its distance changed by the motion along its
+// normal), and queries afresh once it has moved the tolerance in all, or a tenth of it in one
+// query, or the margin or cap changed; a lone contact is never carried.
+TEST(Contacts, PersistenceCarriesASlowPairsContactsWithinTheTolerance) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.7), {});
+  CollideOptions o;
+  o.persist = 3e-5;
+  const double tol = o.persist * std::min(torus->length_scale, ball->length_scale);
+  const glm::dvec3 rest(0.003, 0, std::sqrt((1.1 - 0.004) * (1.1 - 0.004) - 1));
+  ContactMemory memory;
+  CollideResult r, found, fresh;
+  collide(*torus, Pose{}, *ball, at(rest), o, found, nullptr, &memory);
+  ASSERT_EQ(found.contacts.size(), 4u);
+  EXPECT_FALSE(found.stats.from_contact_memory);
+  // Lifted by 0.05 of the tolerance: carried, each distance up by the lift along its normal.
+  const glm::dvec3 lift(0, 0, 0.05 * tol);
+  collide(*torus, Pose{}, *ball, at(rest + lift), o, r, nullptr, &memory);
+  EXPECT_TRUE(r.stats.from_contact_memory);
+  ASSERT_EQ(r.contacts.size(), found.contacts.size());
+  for (size_t i = 0; i < r.contacts.size(); ++i) {
+    EXPECT_NEAR(r.contacts[i].dist, found.contacts[i].dist + glm::dot(lift, found.contacts[i].normal), 1e-12);
+    EXPECT_EQ(r.contacts[i].normal, found.contacts[i].normal);
+    EXPECT_LT(glm::length(r.contacts[i].pos - found.contacts[i].pos), tol);
+  }
+  // ... and as deep as a fresh query finds it, to within the tolerance.
+  collide(*torus, Pose{}, *ball, at(rest + lift), o, fresh);
+  EXPECT_NEAR(r.contacts[0].dist, fresh.contacts[0].dist, tol);
+  // Onwards by 0.05 of the tolerance a query: carried until the tolerance is used up, then queried.
+  int carried = 0, queried = 0;
+  for (int i = 2; i <= 30; ++i) {
+    collide(*torus, Pose{}, *ball, at(rest + double(i) * lift), o, r, nullptr, &memory);
+    if (r.stats.from_contact_memory) ++carried;
+    else ++queried;
+  }
+  EXPECT_GE(carried, 15);
+  EXPECT_GE(queried, 1);
+  // A tenth of the tolerance in one query is not slow: queried.
+  collide(*torus, Pose{}, *ball, at(rest + 33.0 * lift), o, r, nullptr, &memory);
+  EXPECT_FALSE(r.stats.from_contact_memory);
+  collide(*torus, Pose{}, *ball, at(rest + 33.5 * lift), o, r, nullptr, &memory);
+  EXPECT_TRUE(r.stats.from_contact_memory);
+  // Another margin, persistence off, or the pairs asked for: queried.
+  CollideOptions other = o;
+  other.margin = 1e-3;
+  collide(*torus, Pose{}, *ball, at(rest + 33.5 * lift), other, r, nullptr, &memory);
+  EXPECT_FALSE(r.stats.from_contact_memory);
+  collide(*torus, Pose{}, *ball, at(rest + 33.5 * lift), o, r, nullptr, &memory);
+  EXPECT_FALSE(r.stats.from_contact_memory);  // the memory is the margin-1e-3 query's now
+  other = o, other.persist = 0;
+  collide(*torus, Pose{}, *ball, at(rest + 33.5 * lift), other, r, nullptr, &memory);
+  EXPECT_FALSE(r.stats.from_contact_memory);
+  other = o, other.want_pairs = true;
+  collide(*torus, Pose{}, *ball, at(rest + 33.5 * lift), other, r, nullptr, &memory);
+  EXPECT_FALSE(r.stats.from_contact_memory);
+  EXPECT_FALSE(r.pairs.empty());
+  // A cap of one: never carried.
+  other = o, other.max_contacts = 1;
+  collide(*torus, Pose{}, *ball, at(rest), other, r, nullptr, &memory);
+  collide(*torus, Pose{}, *ball, at(rest + lift), other, r, nullptr, &memory);
+  EXPECT_EQ(memory.count, 1);
+  EXPECT_FALSE(r.stats.from_contact_memory);
+  // A box primitive resting in a mesh bowl: carried the same way.
+  const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.85, 16, 32), {});
+  const Primitive box{PrimitiveType::kBox, {0.2, 0.2, 0.05}};
+  const glm::dvec3 seated(0, 0, -0.85 + 0.05 + 0.03 - 0.002);
+  collide(*bowl, Pose{}, box, at(seated), o, found, nullptr, &memory);
+  ASSERT_GE(found.contacts.size(), 2u);
+  EXPECT_FALSE(found.stats.from_contact_memory);
+  const double box_tol = o.persist * std::min(bowl->length_scale, 2 * glm::length(box.size));
+  collide(*bowl, Pose{}, box, at(seated + glm::dvec3(0.05 * box_tol, 0, 0)), o, r, nullptr, &memory);
+  EXPECT_TRUE(r.stats.from_contact_memory);
+  EXPECT_EQ(r.contacts.size(), found.contacts.size());
+}
+
 // Cavities: contact only where the surfaces meet, never where only the hulls would.
 TEST(Cavities, SphereInsideBowlTouchesNothingUntilItReachesTheWall) {
   const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.85, 16, 32), {});

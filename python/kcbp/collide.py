@@ -40,7 +40,8 @@ def pose(p):
                     f"got {type(p).__name__}")
 
 
-def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False, cache=None, memory=None):
+def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False, cache=None, memory=None,
+            persist=0.0):
     """Contacts between kcbp.Mesh `mesh_a` and `b` (a kcbp.Mesh or kcbp.Primitive) at the given poses.
 
     Returns kcbp.Contacts: pos (n, 3), normal (n, 3) from A to B, dist (n,) (negative when
@@ -52,7 +53,11 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
 
     memory: a kcbp.ContactMemory kept with this pair along a trajectory (as the plugin does per
     pair): a resting contact keeps its contact set from query to query instead of re-choosing it;
-    the answers then depend on the memory as well as the pose."""
+    the answers then depend on the memory as well as the pose.
+
+    persist: with a memory, a pair that has moved slowly and less than this fraction of the smaller
+    shape's size since its (two or more) remembered contacts were found gets them carried to the
+    new pose instead of a query (stats["from_memory"]); the plugin's default is 3e-5, 0 is off."""
     if cache is not None and not isinstance(cache, _ext.Cache):
         raise TypeError(f"collide: cache must be a kcbp.Cache or None, got {type(cache).__name__}")
     if memory is not None and not isinstance(memory, _ext.ContactMemory):
@@ -60,7 +65,7 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
     ra, ta = pose(pose_a)
     rb, tb = pose(pose_b)
     return _ext._collide(mesh_a, ra, ta, b, rb, tb, _number("margin", margin, float), _number("max_contacts", max_contacts, int),
-                         bool(pairs), bool(boolean_only), cache, memory)
+                         bool(pairs), bool(boolean_only), cache, memory, _number("persist", persist, float))
 
 
 def _number(name, value, kind):

@@ -156,6 +156,29 @@ def test_a_cache_gives_the_plain_answers_along_a_trajectory():
         kcbp.collide(ring, None, ball, None, cache="yes")
 
 
+def test_persistence_carries_a_slow_pairs_contacts_and_queries_beyond_the_tolerance():
+    """With persist, the ring's 4 contacts are carried while the ball creeps (distances changed by
+    the motion along each normal), and queried afresh once it has crept farther than the tolerance."""
+    ring, ball, seat = _ring_and_ball()
+    memory = kcbp.ContactMemory()
+    at = lambda x: ([seat - 0.0003 + x, 0.0003, 0], [1, 0, 0, 0])
+    found = kcbp.collide(ring, None, ball, at(0), memory=memory, persist=3e-5)
+    assert len(found) == 4 and not found.stats["from_memory"]
+    step = 5e-8  # well under a tenth of the tolerance (3e-5 of the ball's box diagonal, 8e-6 here)
+    carried = kcbp.collide(ring, None, ball, at(step), memory=memory, persist=3e-5)
+    assert carried.stats["from_memory"]
+    np.testing.assert_allclose(carried.dist, found.dist + step * found.normal[:, 0], atol=1e-15)
+    fresh = kcbp.collide(ring, None, ball, at(step))
+    assert abs(carried.dist[0] - fresh.dist[0]) < 1e-6
+    sources = [kcbp.collide(ring, None, ball, at(i * step), memory=memory, persist=3e-5).stats["from_memory"] for i in range(2, 400)]
+    assert sum(sources) > 300 and not all(sources), "carried, then queried once the tolerance is used up"
+    assert not kcbp.collide(ring, None, ball, at(400 * step), memory=memory).stats["from_memory"]  # persist 0: queried
+    with pytest.raises(ValueError, match="persist must be finite and >= 0"):
+        kcbp.collide(ring, None, ball, at(0), memory=memory, persist=-1)
+    with pytest.raises(ValueError, match="persist must be a number"):
+        kcbp.collide(ring, None, ball, at(0), memory=memory, persist="lots")
+
+
 def _same_set(x, y, tol=1e-4):
     return len(x) == len(y) and all(np.min(np.linalg.norm(y.pos - p, axis=1)) < tol for p in x.pos)
 

@@ -96,6 +96,10 @@ struct CollideOptions {
   bool want_pairs = false;      // also list the intersecting triangle pairs (slower)
   bool boolean_only = false;    // stop at the first intersecting triangle pair (no contacts)
   NodeTest node_test = NodeTest::kGjk;  // added with the collision core
+  // With a ContactMemory: while B has moved less than persist x the smaller shape's size relative
+  // to A since the query that found the remembered contacts (and slowly), answer from them
+  // (ContactMemory below) instead of querying; 0 queries every time.
+  double persist = 0.0;
 };
 
 struct QueryStats {
@@ -103,6 +107,7 @@ struct QueryStats {
   int gjk_calls = 0;  // node tests that reached GJK
   bool from_candidate_cache = false;  // the query ran the candidates of a CandidateCache, no traversal
                                       // (or, with no node test at all, answered from its certificate of a pair apart)
+  bool from_contact_memory = false;   // the contacts are a ContactMemory's, carried to this pose (CollideOptions::persist)
 };
 
 struct CollideResult {
@@ -169,11 +174,33 @@ struct CandidateCache {
 // penetrates, and with a cap of one. So a new contact region gets a contact from the spread while
 // the cap has room, and otherwise once it is 1.25 times as deep as the deepest kept one.
 // Unlike a CandidateCache this changes answers: they depend on the memory as well as the pose.
+//
+// Persistence (CollideOptions::persist > 0): the memory also holds the pose its contacts were
+// found at, with their normals and distances. While B's points have moved less than persist x
+// the smaller shape's size relative to A since then, and less than a tenth of that since the
+// last query, with the same margin and cap and at least two contacts remembered, the query is
+// not run: each remembered contact is carried to the new pose as a persistent contact manifold
+// does (Bullet's refreshContactPoints, PhysX's PCM): its point on A and its point on B move with
+// their shapes, its normal with A, and its distance changes by their relative motion along the
+// normal. Exact to first order in the motion; what it misses is a contact that a fresh query
+// would add, no deeper than persist x size, and the turn of a curved contact's normal within the
+// tolerance (contact_memory.cc: why one contact is never carried).
 struct ContactMemory {
   static constexpr int kMax = 8;  // contacts remembered (MuJoCo's mesh caps are 4 and 5)
   int count = 0;
   glm::dvec3 in_a[kMax];  // each contact's point in A's frame ...
   glm::dvec3 in_b[kMax];  // ... and in B's: it is matched at their midpoint at the new pose
+  // As found (A's frame), for persistence:
+  glm::dvec3 normal[kMax];
+  double dist[kMax] = {};
+  int32_t tri_a[kMax] = {}, tri_b[kMax] = {};
+  bool posed = false;       // the fields below hold the query that found the contacts
+  glm::dmat3 rotation{1.0};  // B in A's frame then
+  glm::dvec3 translation{0.0};
+  glm::dmat3 last_rotation{1.0};  // B in A's frame at the last query, answered from the memory or not
+  glm::dvec3 last_translation{0.0};
+  double margin = 0;
+  int max_contacts = 0;
 };
 
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
