@@ -101,19 +101,6 @@ TEST_F(ContactSetTest, RestingBallCarriesItsContactsAndRestsAsWhenQueried) {
   EXPECT_NEAR(on.z, 0.1063, 1e-3) << "the geometric rest height (ball_torus.xml)";
   EXPECT_LT(on.fastest, 2e-3);
 
-  // Carried steps are MuJoCo state like the rest: a state saved at rest continues bit for bit
-  // in another mjData.
-  DataPtr other(mj_makeData(m.get()));
-  const int size = mj_stateSize(m.get(), mjSTATE_INTEGRATION);
-  std::vector<mjtNum> saved(size), sa(size), sb(size);
-  mj_getState(m.get(), d.get(), saved.data(), mjSTATE_INTEGRATION);
-  mj_setState(m.get(), other.get(), saved.data(), mjSTATE_INTEGRATION);
-  for (int step = 0; step < 300; ++step) {
-    mj_step(m.get(), d.get()), mj_step(m.get(), other.get());
-    mj_getState(m.get(), d.get(), sa.data(), mjSTATE_INTEGRATION);
-    mj_getState(m.get(), other.get(), sb.data(), mjSTATE_INTEGRATION);
-    ASSERT_TRUE(BitIdentical(sa, sb)) << "at step " << step;
-  }
 }
 
 // The same with the slot's frames swapped: a box lid declared before the ring it lies on, so the
@@ -149,6 +136,25 @@ TEST_F(ContactSetTest, LidDeclaredBeforeItsRingRestsTheSameCarried) {
 // The integration state (mjSTATE_INTEGRATION: full physics, plugin state included, and the
 // solver's warmstart) saved mid-contact and restored into another mjData, one with a different
 // history, continues bit for bit as the original did.
+// Saves a's integration state, leaves an mj_forward behind in b (its buffer must not land), restores
+// the state into b, and checks that both continue bit for bit.
+void ExpectSavedStateContinues(const mjModel* m, mjData* a, mjData* b) {
+  const int size = mj_stateSize(m, mjSTATE_INTEGRATION);
+  std::vector<mjtNum> saved(size), sa(size), sb(size);
+  mj_getState(m, a, saved.data(), mjSTATE_INTEGRATION);
+  bool remembered = false;
+  for (int i = 0; i < m->plugin_statenum[0]; ++i) remembered = remembered || a->plugin_state[i] != 0;
+  ASSERT_TRUE(remembered) << "the ball is on the ring: its pair remembers contacts";
+  mj_forward(m, b);
+  mj_setState(m, b, saved.data(), mjSTATE_INTEGRATION);
+  for (int step = 0; step < 300; ++step) {
+    mj_step(m, a), mj_step(m, b);
+    mj_getState(m, a, sa.data(), mjSTATE_INTEGRATION);
+    mj_getState(m, b, sb.data(), mjSTATE_INTEGRATION);
+    ASSERT_TRUE(BitIdentical(sa, sb)) << "at step " << step;
+  }
+}
+
 TEST_F(ContactSetTest, SavedStateContinuesIdenticallyElsewhere) {
   ModelPtr m = Scene("ball_torus.xml");
   ASSERT_TRUE(m);
@@ -157,21 +163,9 @@ TEST_F(ContactSetTest, SavedStateContinuesIdenticallyElsewhere) {
   DataPtr a(mj_makeData(m.get())), b(mj_makeData(m.get()));
   while (a->time < 1.5) mj_step(m.get(), a.get());
   while (b->time < 0.9) mj_step(m.get(), b.get());  // in contact too, elsewhere in its history
-  const int size = mj_stateSize(m.get(), mjSTATE_INTEGRATION);
-  std::vector<mjtNum> saved(size);
-  mj_getState(m.get(), a.get(), saved.data(), mjSTATE_INTEGRATION);
-  bool remembered = false;
-  for (int i = 0; i < m->plugin_statenum[0]; ++i) remembered = remembered || a->plugin_state[i] != 0;
-  ASSERT_TRUE(remembered) << "the ball rests on the ring: its pair remembers contacts";
-  mj_forward(m.get(), b.get());  // an mj_forward left behind: its buffer must not land
-  mj_setState(m.get(), b.get(), saved.data(), mjSTATE_INTEGRATION);
-  std::vector<mjtNum> sa(size), sb(size);
-  for (int step = 0; step < 300; ++step) {
-    mj_step(m.get(), a.get()), mj_step(m.get(), b.get());
-    mj_getState(m.get(), a.get(), sa.data(), mjSTATE_INTEGRATION);
-    mj_getState(m.get(), b.get(), sb.data(), mjSTATE_INTEGRATION);
-    ASSERT_TRUE(BitIdentical(sa, sb)) << "at step " << step;
-  }
+  ExpectSavedStateContinues(m.get(), a.get(), b.get());  // settling: every step queried
+  while (a->time < 5.5) mj_step(m.get(), a.get());
+  ExpectSavedStateContinues(m.get(), a.get(), b.get());  // at rest: most steps carried (persistence)
 }
 
 // mj_forward reads the memory and leaves it as it was; mj_resetData clears it.
