@@ -22,6 +22,7 @@ add_library(kcbp_core STATIC
   src/collide_common.cc
   src/collide_mesh.cc
   src/collide_primitive.cc
+  src/collide_plane.cc
   src/contact_reduce.cc
   src/contact_memory.cc
   src/mesh_contacts.cc

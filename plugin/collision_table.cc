@@ -88,8 +88,10 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   // capsule kcbp's closest-point answer is exact and stays (box mesh vs capsule: kcbp 100%,
   // MuJoCo's mesh path 94% against MuJoCo's own primitive collider).
   const int t1 = m->geom_type[g1];
+  if (t1 == mjGEOM_PLANE && config.plane != "kcbp") return original(m, d, con, g1, g2, margin);
   const bool convex_pair = build.geom_convex[g2] && (mesh1 ? build.geom_convex[g1] : t1 != mjGEOM_SPHERE && t1 != mjGEOM_CAPSULE);
-  if (config.convex == "mujoco" && convex_pair)
+  // (A plane's answer is the mesh's vertices below it, exact for convex meshes too.)
+  if (config.convex == "mujoco" && convex_pair && t1 != mjGEOM_PLANE)
     return original(m, d, con, g1, g2, margin);
   const MeshBvh* bvh1 = mesh1 ? build.geom_bvh[g1].get() : nullptr;
   const MeshBvh* bvh2 = build.geom_bvh[g2].get();
@@ -119,6 +121,12 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   };
   try {
     const uint64_t key = CoherenceCache::Key(m, g1, g2);
+    if (t1 == mjGEOM_PLANE) {
+      int n = collide_plane(*bvh2, PoseOfGeom(d, g2), PoseOfGeom(d, g1), options, result, use_memory);
+      remember();
+      n = std::min({n, cap, static_cast<int>(result.contacts.size())});
+      return WriteContacts(result, n, /*flip=*/true, con);
+    }
     if (!mesh1) {
       int n = collide(*bvh2, PoseOfGeom(d, g2), PrimitiveOfGeom(m, g1), PoseOfGeom(d, g1), options, result,
                       config.coherence ? &coherence.For(key, build.geom_bvh[g2], nullptr).candidates : nullptr, use_memory);
@@ -152,13 +160,16 @@ void AcquireCollisionTable() {
   if (g_users++ > 0) return;
   for (int a = 0; a < mjNGEOMTYPES; ++a)
     for (int b = 0; b < mjNGEOMTYPES; ++b) g_table.original[a][b] = __atomic_load_n(&mjCOLLISIONFUNC[a][b], __ATOMIC_ACQUIRE);
-  for (int t = mjGEOM_SPHERE; t <= mjGEOM_MESH; ++t) __atomic_store_n(&mjCOLLISIONFUNC[t][mjGEOM_MESH], &Collide, __ATOMIC_RELEASE);
+  for (int t = mjGEOM_PLANE; t <= mjGEOM_MESH; ++t) {
+    if (t == mjGEOM_HFIELD) continue;  // MuJoCo's own (its prisms against the mesh's hull)
+    __atomic_store_n(&mjCOLLISIONFUNC[t][mjGEOM_MESH], &Collide, __ATOMIC_RELEASE);
+  }
 }
 
 void ReleaseCollisionTable() {
   std::lock_guard<std::mutex> lock(g_users_mutex);
   if (g_users == 0 || --g_users > 0) return;
-  for (int t = mjGEOM_SPHERE; t <= mjGEOM_MESH; ++t)
+  for (int t = mjGEOM_PLANE; t <= mjGEOM_MESH; ++t)
     __atomic_store_n(&mjCOLLISIONFUNC[t][mjGEOM_MESH], g_table.original[t][mjGEOM_MESH], __ATOMIC_RELEASE);
 }
 

@@ -105,7 +105,7 @@ std::string InstanceConfig::FullKey() const {
   char persist_text[32];
   std::snprintf(persist_text, sizeof persist_text, "%.17g", persist);  // exact: to_string's %f would merge 1e-7 with 0
   return name + "|" + BuildKey() + "|" + std::to_string(maxcontact) + "|" + std::to_string(vis_depth) + "|" +
-         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "") + "|" + persist_text;
+         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "") + "|" + persist_text + "|" + plane;
 }
 
 bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error) {
@@ -130,6 +130,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
   if (!f.Bool("coherence", &config->coherence)) return false;
   if (!f.Bool("memory", &config->memory)) return false;
   if (!f.Double("persist", 0.0, 1e-2, &config->persist)) return false;
+  if (!f.Choice("plane", {"kcbp", "mujoco"}, &config->plane)) return false;
   return true;
 }
 

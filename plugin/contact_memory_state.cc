@@ -16,6 +16,11 @@ bool MemoryOn(const mjModel* m, int instance) {
   return !(v && (std::strcmp(v, "0") == 0 || std::strcmp(v, "false") == 0));
 }
 
+bool PlanesOurs(const mjModel* m, int instance) {
+  const char* v = mj_getPluginConfig(m, instance, "plane");  // checked by ReadConfig (config.cc)
+  return !(v && std::strcmp(v, "mujoco") == 0);
+}
+
 // The instance kcbp uses for geom g (the same test as the collision callback's), or -1.
 int InstanceOf(const mjModel* m, int g, int slot) {
   const int inst = m->geom_plugin[g];
@@ -55,6 +60,7 @@ std::vector<uint64_t> MemoryPairs(const mjModel* m, int instance) {
   std::vector<uint64_t> keys;
   if (!MemoryOn(m, instance)) return keys;
   const int slot = m->plugin[instance], ngeom = m->ngeom;
+  const bool planes = PlanesOurs(m, instance);
   std::vector<std::pair<int, int>> explicit_pairs;
   for (int p = 0; p < m->npair; ++p)
     explicit_pairs.emplace_back(std::min(m->pair_geom1[p], m->pair_geom2[p]), std::max(m->pair_geom1[p], m->pair_geom2[p]));
@@ -68,7 +74,8 @@ std::vector<uint64_t> MemoryPairs(const mjModel* m, int instance) {
       const int owner = ih >= 0 ? std::min(ig, ih) : ig;
       if (owner != instance) continue;
       const int tg = m->geom_type[g], th = m->geom_type[h];
-      const bool kinds = (tg == mjGEOM_MESH && (th == mjGEOM_MESH || Primitive(th))) || (th == mjGEOM_MESH && Primitive(tg));
+      auto other_kind = [&](int t) { return t == mjGEOM_MESH || Primitive(t) || (t == mjGEOM_PLANE && planes); };
+      const bool kinds = (tg == mjGEOM_MESH && other_kind(th)) || (th == mjGEOM_MESH && other_kind(tg));
       if (!kinds || m->geom_bodyid[g] == m->geom_bodyid[h]) continue;
       const int lo = std::min(g, h), hi = std::max(g, h);
       const bool filtered = (m->geom_contype[g] & m->geom_conaffinity[h]) || (m->geom_contype[h] & m->geom_conaffinity[g]);

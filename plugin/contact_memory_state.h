@@ -33,8 +33,8 @@ inline constexpr size_t kMaxMemoryPairs = 4096;
 
 // The geom pairs whose contact memory instance `instance` keeps, as sorted keys (lower geom id
 // * ngeom + higher): the pairs kcbp may collide for that instance (one of the geoms carries a
-// kcbp.collision instance and this is the lower-numbered one of the two; mesh against mesh or a
-// primitive) that can collide (contype/conaffinity
+// kcbp.collision instance and this is the lower-numbered one of the two; mesh against mesh, a
+// primitive, or a plane where the instance's `plane` is kcbp) that can collide (contype/conaffinity
 // or an explicit <pair>; not within one body). Empty when the instance's `memory` is off.
 std::vector<uint64_t> MemoryPairs(const mjModel* m, int instance);
 

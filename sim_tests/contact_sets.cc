@@ -12,6 +12,12 @@ ContactPoints ObjectContacts(const mjModel* m, const mjData* d) {
   return out;
 }
 
+ContactPoints AllContacts(const mjModel* m, const mjData* d) {
+  ContactPoints out;
+  for (int i = 0; i < d->ncon; ++i) out.push_back({d->contact[i].pos[0], d->contact[i].pos[1], d->contact[i].pos[2]});
+  return out;
+}
+
 bool ContactSetChanged(const ContactPoints& before, const ContactPoints& now) {
   if (before.size() != now.size()) return true;
   for (const auto& p : now) {

@@ -10,9 +10,11 @@ namespace kcbp::sim {
 
 using ContactPoints = std::vector<std::array<double, 3>>;
 
-// The positions of the contacts between two geoms that are not planes (the floor's contacts are
-// MuJoCo's own).
+// The positions of the contacts between two geoms that are not planes (the objects' contacts
+// with each other, not with the floor).
 ContactPoints ObjectContacts(const mjModel* m, const mjData* d);
+// The positions of all contacts, the floor's included.
+ContactPoints AllContacts(const mjModel* m, const mjData* d);
 
 // Whether the set changed from `before` to `now`: another count, or a contact with none of the
 // other set's within 0.1 mm. A resting object keeps its set (its contacts move with the pose, by

@@ -30,7 +30,7 @@ TEST_F(ConfigTest, EveryKeyAcceptsAGoodValue) {
       <config key="leaf" value="8"/> <config key="backend" value="cpu"/> <config key="gl" value="auto"/>
       <config key="maxcontact" value="2"/> <config key="vis_depth" value="3"/>
       <config key="vis_geom" value="1"/> <config key="verbose" value="0"/> <config key="memory" value="true"/>
-      <config key="persist" value="1e-4"/>)"),
+      <config key="persist" value="1e-4"/> <config key="plane" value="mujoco"/>)"),
                              &error);
   EXPECT_TRUE(m) << error;
 }
@@ -73,7 +73,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadValue{"persist", "-1e-5", "a number in [0, 0.01]"},
                       BadValue{"persist", "0.1", "a number in [0, 0.01]"},
                       BadValue{"persist", "nan", "a number in [0, 0.01]"},
-                      BadValue{"persist", "1e-5x", "a number in [0, 0.01]"}));
+                      BadValue{"persist", "1e-5x", "a number in [0, 0.01]"},
+                      BadValue{"plane", "exact", "one of kcbp, mujoco"}));
 
 TEST_F(ConfigTest, UnknownKeyIsMujocosCompileError) {
   EXPECT_NE(CompileError(TorusBallXml(R"(<config key="kk" value="1"/>)")), "");

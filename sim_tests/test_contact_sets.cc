@@ -67,13 +67,21 @@ struct Carried {
   double fastest = 0;  // largest |qvel| entry
 };
 
+// Steps to 5 s, then counts over the next second in the slot of the one pair then in contact
+// (the others, such as the object against the floor, hold nothing).
 Carried MeasureCarried(const mjModel* m, mjData* d) {
   while (d->time < 5.0) mj_step(m, d);
   Carried c;
-  std::vector<mjtNum> before(d->plugin_state, d->plugin_state + kHeader);
+  int in_contact = -1;
+  for (int s = 0; s < m->plugin_statenum[0] / kSlot; ++s)
+    if (d->plugin_state[s * kSlot] > 0) in_contact = in_contact < 0 ? s : -2;
+  EXPECT_GE(in_contact, 0) << "one pair in contact";
+  if (in_contact < 0) return c;
+  const mjtNum* slot = d->plugin_state + in_contact * kSlot;
+  std::vector<mjtNum> before(slot, slot + kHeader);
   while (d->time < 6.0) {
     mj_step(m, d);
-    const mjtNum* now = d->plugin_state;
+    const mjtNum* now = slot;
     const bool found_at_same = std::equal(now + kFoundAt, now + kLast, before.begin() + kFoundAt);
     const bool last_moved = !std::equal(now + kLast, now + kHeader, before.begin() + kLast);
     c.steps += now[0] > 0 && found_at_same && last_moved;
@@ -87,7 +95,7 @@ Carried MeasureCarried(const mjModel* m, mjData* d) {
 TEST_F(ContactSetTest, RestingBallCarriesItsContactsAndRestsAsWhenQueried) {
   ModelPtr m = Scene("ball_torus.xml");
   ASSERT_TRUE(m);
-  ASSERT_EQ(m->plugin_statenum[0], kSlot) << "one pair, the ball and the ring";
+  ASSERT_EQ(m->plugin_statenum[0] % kSlot, 0) << "whole slots, one a pair";
   DataPtr d(mj_makeData(m.get()));
   const Carried on = MeasureCarried(m.get(), d.get());
   std::string error;
@@ -123,7 +131,7 @@ TEST_F(ContactSetTest, LidDeclaredBeforeItsRingRestsTheSameCarried) {
   ModelPtr on = LoadXmlString(xml("3e-5"), &error), off = LoadXmlString(xml("0"), &error);
   ASSERT_TRUE(on && off) << error;
   ASSERT_LT(mj_name2id(on.get(), mjOBJ_GEOM, "lid"), mj_name2id(on.get(), mjOBJ_GEOM, "ring"));
-  ASSERT_EQ(on->plugin_statenum[0], kSlot) << "one pair";
+  ASSERT_EQ(on->plugin_statenum[0] % kSlot, 0) << "whole slots, one a pair";
   DataPtr d_on(mj_makeData(on.get())), d_off(mj_makeData(off.get()));
   const Carried carried = MeasureCarried(on.get(), d_on.get()), queried = MeasureCarried(off.get(), d_off.get());
   EXPECT_GT(carried.steps, 400) << "of 500 steps at rest";
@@ -136,6 +144,49 @@ TEST_F(ContactSetTest, LidDeclaredBeforeItsRingRestsTheSameCarried) {
 // The integration state (mjSTATE_INTEGRATION: full physics, plugin state included, and the
 // solver's warmstart) saved mid-contact and restored into another mjData, one with a different
 // history, continues bit for bit as the original did.
+// A bowl standing on the floor on its foot ring: MuJoCo's plane-mesh collision re-chooses four of
+// the ring's equally deep hull vertices every step, and the bowl rocks on its own; kcbp's plane
+// contacts (config plane, kcbp by default) are kept by the memory, and it stands still.
+TEST_F(ContactSetTest, BowlOnTheFloorStandsStillWithKcbpPlaneContacts) {
+  auto xml = [](const char* plane) {
+    return std::string(R"(<mujoco><compiler meshdir=")") + ModelsDir() + R"(/meshes"/><option timestep="0.002"/>
+      <extension><plugin plugin="kcbp.collision"><instance name="kcbp"><config key="plane" value=")" + plane +
+           R"("/></instance></plugin></extension>
+      <asset><mesh name="bowl" file="bowl.stl"/></asset>
+      <worldbody><geom name="floor" type="plane" size="0.5 0.5 0.01"/>
+        <body name="bowl" pos="0 0 0.0383"><freejoint/>
+          <geom name="bowl" type="mesh" mesh="bowl" mass="0.2"><plugin instance="kcbp"/></geom></body>
+      </worldbody></mujoco>)";
+  };
+  auto fastest_after_2s = [](const mjModel* m, mjData* d, int* changes) {
+    while (d->time < 2.0) mj_step(m, d);
+    double fastest = 0;
+    *changes = 0;
+    ContactPoints before = AllContacts(m, d);
+    while (d->time < 3.0) {
+      mj_step(m, d);
+      ContactPoints now = AllContacts(m, d);
+      *changes += ContactSetChanged(before, now);
+      before.swap(now);
+      for (int i = 0; i < m->nv; ++i) fastest = std::max(fastest, std::fabs(d->qvel[i]));
+    }
+    return fastest;
+  };
+  std::string error;
+  ModelPtr ours = LoadXmlString(xml("kcbp"), &error), theirs = LoadXmlString(xml("mujoco"), &error);
+  ASSERT_TRUE(ours && theirs) << error;
+  DataPtr d_ours(mj_makeData(ours.get())), d_theirs(mj_makeData(theirs.get()));
+  int changes_ours = 0, changes_theirs = 0;
+  const double still = fastest_after_2s(ours.get(), d_ours.get(), &changes_ours);
+  const double rocking = fastest_after_2s(theirs.get(), d_theirs.get(), &changes_theirs);
+  EXPECT_EQ(d_ours->ncon, 4);
+  EXPECT_EQ(changes_ours, 0) << "of 500 steps";
+  EXPECT_LT(still, 1e-6);
+  EXPECT_GT(changes_theirs, 50) << "MuJoCo's own plane contacts, the case this is for";
+  EXPECT_GT(rocking, 1e-3);
+  EXPECT_NEAR(d_ours->qpos[2], d_theirs->qpos[2], 1e-3) << "both stand on the foot ring";
+}
+
 // Saves a's integration state, leaves an mj_forward behind in b (its buffer must not land), restores
 // the state into b, and checks that both continue bit for bit.
 void ExpectSavedStateContinues(const mjModel* m, mjData* a, mjData* b) {

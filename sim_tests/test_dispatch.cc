@@ -20,7 +20,7 @@ extern "C" int mjc_Convex(const mjModel* m, mjData* d, mjPreContact* con, int g1
 namespace kcbp::sim {
 namespace {
 
-// Mesh-mesh, sphere-, capsule-, ellipsoid-, cylinder- and box-mesh pairs, all plain MuJoCo.
+// Mesh-mesh, plane-, sphere-, capsule-, ellipsoid-, cylinder- and box-mesh pairs, all plain MuJoCo.
 constexpr char kPlainXml[] = R"(<mujoco>
   <asset>
     <mesh name="torus" builtin="supertorus" params="24 0.4 1 1" scale="0.1 0.1 0.1"/>
@@ -30,12 +30,19 @@ constexpr char kPlainXml[] = R"(<mujoco>
     <geom type="plane" size="2 2 0.1"/>
     <geom name="torus" type="mesh" mesh="torus" pos="0 0 0.04"/>
     <body pos="0.01 0 0.2"><freejoint/><geom type="mesh" mesh="ball"/></body>
+    <body pos="0.4 0 0.1"><freejoint/><geom type="mesh" mesh="torus"/></body>
     <body pos="0.1 0 0.3"><freejoint/><geom type="sphere" size="0.03"/></body>
     <body pos="-0.1 0 0.3" euler="0 1 0"><freejoint/><geom type="capsule" size="0.02 0.04"/></body>
     <body pos="0 0.1 0.3"><freejoint/><geom type="ellipsoid" size="0.03 0.02 0.04"/></body>
     <body pos="0 -0.1 0.3" euler="1 0 0"><freejoint/><geom type="cylinder" size="0.02 0.03"/></body>
     <body pos="0.07 0.07 0.4" euler="0.3 0.2 0.1"><freejoint/><geom type="box" size="0.02 0.03 0.02"/></body>
   </worldbody>
+</mujoco>)";
+
+constexpr char kKcbpXml[] = R"(<mujoco>
+  <extension><plugin plugin="kcbp.collision"><instance name="kcbp"/></plugin></extension>
+  <asset><mesh name="ball" builtin="sphere" params="2" scale="0.05 0.05 0.05"/></asset>
+  <worldbody><geom type="mesh" mesh="ball"><plugin instance="kcbp"/></geom></worldbody>
 </mujoco>)";
 
 struct Result {
@@ -69,6 +76,7 @@ Result Simulate() {
 }
 
 TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
+  const mjfCollision before_plane_entry = mjCOLLISIONFUNC[mjGEOM_PLANE][mjGEOM_MESH];
   Result before = Simulate();
   ASSERT_GT(before.contacts, 0);
   LoadKcbpPlugin();
@@ -83,13 +91,21 @@ TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
   ASSERT_EQ(before.distances.size(), after.distances.size());
   EXPECT_EQ(std::memcmp(before.distances.data(), after.distances.data(), before.distances.size() * sizeof(mjtNum)), 0)
       << "mj_geomDistance changed with the plugin loaded and no kcbp model alive";
+  // And while a kcbp model is alive, its entries in the table (plane-mesh included): the plain
+  // model's pairs still go to MuJoCo's own functions.
+  std::string error;
+  ModelPtr kcbp_model = LoadXmlString(kKcbpXml, &error);
+  ASSERT_TRUE(kcbp_model) << error;
+  DataPtr kcbp_data(mj_makeData(kcbp_model.get()));
+  ASSERT_NE(mjCOLLISIONFUNC[mjGEOM_PLANE][mjGEOM_MESH], before_plane_entry);
+  Result during = Simulate();
+  ASSERT_EQ(before.qpos.size(), during.qpos.size());
+  EXPECT_EQ(std::memcmp(before.qpos.data(), during.qpos.data(), before.qpos.size() * sizeof(mjtNum)), 0);
+  ASSERT_EQ(before.contact_dist.size(), during.contact_dist.size());
+  EXPECT_EQ(std::memcmp(before.contact_dist.data(), during.contact_dist.data(),
+                        before.contact_dist.size() * sizeof(mjtNum)), 0);
 }
 
-constexpr char kKcbpXml[] = R"(<mujoco>
-  <extension><plugin plugin="kcbp.collision"><instance name="kcbp"/></plugin></extension>
-  <asset><mesh name="ball" builtin="sphere" params="2" scale="0.05 0.05 0.05"/></asset>
-  <worldbody><geom type="mesh" mesh="ball"><plugin instance="kcbp"/></geom></worldbody>
-</mujoco>)";
 
 TEST(DispatchTest, KcbpEntriesAreInTheTableOnlyWhileAKcbpModelIsAlive) {
   LoadKcbpPlugin();

@@ -346,6 +346,81 @@ TEST(Contacts, PersistenceCarriesASlowPairsContactsWithinTheTolerance) {
   EXPECT_EQ(r.contacts.size(), found.contacts.size());
 }
 
+// A mesh against a plane: its vertices within the margin, midway to the plane, normal from the
+// mesh into the plane; a tilted plane; apart; and the ring of equally deep vertices a torus lying
+// on the plane stands on keeps one set with a memory under jitter (and changes it without).
+TEST(Plane, VerticesBelowThePlaneWithTheirDepthsAndAMemoryThatKeepsTheSet) {
+  const auto cube = build_mesh_bvh(test::box({0.5, 0.5, 0.5}, 2), {});
+  CollideOptions o;
+  o.max_contacts = 4;
+  CollideResult r;
+  // The cube's bottom face 0.01 below the plane z = 0.
+  ASSERT_EQ(collide_plane(*cube, at({0, 0, 0.49}), Pose{}, o, r), 4);
+  EXPECT_TRUE(r.intersect);
+  for (const Contact& c : r.contacts) {
+    EXPECT_NEAR(c.dist, -0.01, 1e-12);
+    EXPECT_NEAR(c.pos.z, -0.005, 1e-12);
+    EXPECT_EQ(c.normal, glm::dvec3(0, 0, -1));
+  }
+  double x_span = 0;  // the spread keeps the corners: contacts span the face
+  for (const Contact& c : r.contacts) x_span = std::max(x_span, std::abs(c.pos.x));
+  EXPECT_NEAR(x_span, 0.5, 1e-12);
+  // A plane tilted 30 degrees about x, through the cube's centre: half the cube below it.
+  Pose tilted;
+  const double a = 30 * kDeg;
+  tilted.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, std::cos(a), std::sin(a)), glm::dvec3(0, -std::sin(a), std::cos(a)));
+  ASSERT_GT(collide_plane(*cube, Pose{}, tilted, o, r), 0);
+  const glm::dvec3 up = tilted.rotation[2];
+  EXPECT_NEAR(r.contacts[0].dist, -0.5 * (std::cos(a) + std::sin(a)), 1e-12);  // the deepest corner
+  EXPECT_NEAR(glm::dot(r.contacts[0].normal, -up), 1.0, 1e-12);
+  // Above by 0.1: nothing, unless the margin reaches it.
+  EXPECT_EQ(collide_plane(*cube, at({0, 0, 0.6}), Pose{}, o, r), 0);
+  EXPECT_FALSE(r.intersect);
+  CollideOptions near = o;
+  near.margin = 0.2;
+  ASSERT_EQ(collide_plane(*cube, at({0, 0, 0.6}), Pose{}, near, r), 4);
+  EXPECT_NEAR(r.contacts[0].dist, 0.1, 1e-12);
+  EXPECT_FALSE(r.intersect);
+  // A NaN pose: an error, no contacts.
+  Pose bad = at({0, 0, std::nan("")});
+  EXPECT_THROW(collide_plane(*cube, bad, Pose{}, o, r), InputError);
+
+  // The torus lying on the plane stands on a ring of equally deep vertices.
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  auto same_set = [](const CollideResult& x, const CollideResult& y) {
+    if (x.contacts.size() != y.contacts.size()) return false;
+    for (const Contact& c : x.contacts) {
+      bool matched = false;
+      for (const Contact& e : y.contacts) matched = matched || glm::length(c.pos - e.pos) < 1e-3;
+      if (!matched) return false;
+    }
+    return true;
+  };
+  ContactMemory memory;
+  CollideResult prev_plain, prev_memory;
+  int changes_plain = 0, changes_memory = 0;
+  for (int i = 0; i < 40; ++i) {
+    Pose p = at({1e-6 * jitter(rng), 1e-6 * jitter(rng), 0.4 - 0.003 + 1e-7 * jitter(rng)});
+    // A tilt of 1e-6 about a random horizontal axis: the deepest of the ring goes round it.
+    const double phi = M_PI * jitter(rng), b = 1e-6;
+    const glm::dvec3 k(std::cos(phi), std::sin(phi), 0);
+    const glm::dmat3 kx(glm::dvec3(0, k.z, -k.y), glm::dvec3(-k.z, 0, k.x), glm::dvec3(k.y, -k.x, 0));  // cross(k, .)
+    p.rotation = glm::dmat3(1.0) + std::sin(b) * kx + (1 - std::cos(b)) * (kx * kx);  // Rodrigues
+    collide_plane(*torus, p, Pose{}, o, r);
+    ASSERT_EQ(r.contacts.size(), 4u);
+    if (i > 0) changes_plain += !same_set(r, prev_plain);
+    prev_plain = r;
+    collide_plane(*torus, p, Pose{}, o, r, &memory);
+    ASSERT_EQ(r.contacts.size(), 4u);
+    if (i > 0) changes_memory += !same_set(r, prev_memory);
+    prev_memory = r;
+  }
+  EXPECT_GT(changes_plain, 5) << "the ring's vertices tie: re-chosen, the set changes";
+  EXPECT_EQ(changes_memory, 0);
+}
+
 // Cavities: contact only where the surfaces meet, never where only the hulls would.
 TEST(Cavities, SphereInsideBowlTouchesNothingUntilItReachesTheWall) {
   const auto bowl = build_mesh_bvh(test::bowl(1.0, 0.85, 16, 32), {});

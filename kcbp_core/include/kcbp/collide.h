@@ -213,4 +213,13 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& b, const Pose
             const CollideOptions& options, CollideResult& out_result, CandidateCache* cache = nullptr,
             ContactMemory* memory = nullptr);
 
+// A mesh against a plane: the plane z = 0 of pose_plane's frame, solid below (its -z side) and
+// unbounded, as MuJoCo's plane geom. Contacts are A's vertices within the margin of the plane
+// (the deepest point of a mesh against a half-space is a vertex), at the middle between vertex
+// and plane, normal from A into the plane (minus the plane's z axis), reduced as for the other
+// queries and kept by `memory` where given. No candidate cache: the traversal is a box test per
+// node along one direction.
+int collide_plane(const MeshBvh& a, const Pose& pose_a, const Pose& pose_plane, const CollideOptions& options,
+                  CollideResult& out_result, ContactMemory* memory = nullptr);
+
 }  // namespace kcbp
