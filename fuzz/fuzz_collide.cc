@@ -138,6 +138,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         __builtin_trap();
       o.persist = 0;
     }
+    if (mode & 128) {
+      // The ring against a plane at pose pb, with and without a memory: within the cap and the
+      // margin, finite, unit normals along the plane's -z; the memory never costs depth.
+      kcbp::CollideResult plain_plane, kept_plane;
+      o.persist = 0;
+      kcbp::collide_plane(*shapes.ring, pa, pb, o, plain_plane);
+      o.persist = 3e-5;
+      kcbp::collide_plane(*shapes.ring, pa, pb, o, kept_plane, &memory);
+      o.persist = 0;
+      for (const auto* res : {&plain_plane, &kept_plane}) {
+        if (static_cast<int>(res->contacts.size()) > o.max_contacts) __builtin_trap();
+        for (const auto& c : res->contacts)
+          if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || c.dist > o.margin + 1e-9 ||
+              glm::length(c.normal + pb.rotation[2]) > 1e-6)
+            __builtin_trap();
+      }
+      if (!kept_plane.stats.from_contact_memory && kept_plane.contacts.empty() != plain_plane.contacts.empty()) __builtin_trap();
+    }
   } catch (const kcbp::InputError&) {
     return 0;
   }

@@ -15,8 +15,8 @@ shape raises TypeError, a bad value (NaN, an index out of range, a bad option) V
 """
 from ._ext import (Cache, ContactMemory, Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area,
                    build_kdop, exact_hull, read_mesh)
-from .collide import collide, pose
+from .collide import collide, collide_plane, pose
 from .plugin import PluginNotBuiltError, load_plugin, plugin_path
 
 __all__ = ["Cache", "ContactMemory", "Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
-           "exact_hull", "read_mesh", "collide", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError"]
+           "exact_hull", "read_mesh", "collide", "collide_plane", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError"]

@@ -68,6 +68,19 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
                          bool(pairs), bool(boolean_only), cache, memory, _number("persist", persist, float))
 
 
+def collide_plane(mesh_a, pose_a, pose_plane, margin=0.0, max_contacts=4, memory=None, persist=0.0):
+    """Contacts between kcbp.Mesh `mesh_a` and a plane: z = 0 of `pose_plane`'s frame, solid below,
+    unbounded, as MuJoCo's plane geom. Its vertices within the margin are the candidates (midway to
+    the plane, normal from the mesh into the plane, minus the plane's z axis), reduced to
+    max_contacts; memory and persist as for kcbp.collide."""
+    if memory is not None and not isinstance(memory, _ext.ContactMemory):
+        raise TypeError(f"collide_plane: memory must be a kcbp.ContactMemory or None, got {type(memory).__name__}")
+    ra, ta = pose(pose_a)
+    rp, tp = pose(pose_plane)
+    return _ext._collide_plane(mesh_a, ra, ta, rp, tp, _number("margin", margin, float),
+                               _number("max_contacts", max_contacts, int), memory, _number("persist", persist, float))
+
+
 def _number(name, value, kind):
     """float(value) or int(value); anything that is not a number is a ValueError naming the argument."""
     if isinstance(value, (str, bytes)) or (kind is int and isinstance(value, float) and not value.is_integer()):

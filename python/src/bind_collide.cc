@@ -77,6 +77,17 @@ Pose to_pose(const Mat3& rotation, const Vec3& translation, const char* which) {
   return Pose::from_mujoco(translation.data(), rotation.data());  // row-major 3x3, as MuJoCo's xmat
 }
 
+CollideOptions options_of(double margin, int max_contacts, double persist) {
+  CollideOptions o;
+  o.margin = margin;
+  o.max_contacts = max_contacts;
+  o.persist = persist;
+  return o;
+}
+
+// A lock on `busy` where there is one (a cache or a memory shared between Python threads).
+std::unique_lock<std::mutex> hold(std::mutex* busy) { return busy ? std::unique_lock<std::mutex>(*busy) : std::unique_lock<std::mutex>(); }
+
 }  // namespace
 
 void bind_collide(nb::module_& m) {
@@ -187,12 +198,9 @@ void bind_collide(nb::module_& m) {
            PyMemory* memory, double persist) {
           const Pose pa = to_pose(rot_a, pos_a, "pose_a");
           const Pose pb = to_pose(rot_b, pos_b, "pose_b");
-          CollideOptions o;
-          o.margin = margin;
-          o.max_contacts = max_contacts;
+          CollideOptions o = options_of(margin, max_contacts, persist);
           o.want_pairs = pairs;
           o.boolean_only = boolean_only;
-          o.persist = persist;
           auto out = std::make_unique<PyContacts>();
           // The meshes are held by shared_ptr copies, so they stay valid without the GIL.
           std::shared_ptr<const MeshBvh> keep_a = a.bvh;
@@ -201,7 +209,6 @@ void bind_collide(nb::module_& m) {
           if (const Primitive* const* pb = std::get_if<const Primitive*>(&b); pb && !*pb)
             throw InputError("collide: b must be a kcbp.Mesh or kcbp.Primitive, got None");
           // Taken after the GIL is released: a thread waiting for the cache never holds up its holder.
-          auto hold = [](std::mutex* busy) { return busy ? std::unique_lock<std::mutex>(*busy) : std::unique_lock<std::mutex>(); };
           std::mutex* cache_busy = cache ? &cache->busy : nullptr;
           std::mutex* memory_busy = memory ? &memory->busy : nullptr;
           ContactMemory* mem = memory ? &memory->memory : nullptr;
@@ -223,6 +230,23 @@ void bind_collide(nb::module_& m) {
         nb::arg("mesh_a"), nb::arg("rot_a"), nb::arg("pos_a"), nb::arg("b"), nb::arg("rot_b"), nb::arg("pos_b"),
         nb::arg("margin") = 0.0, nb::arg("max_contacts") = 4, nb::arg("pairs") = false, nb::arg("boolean_only") = false,
         nb::arg("cache").none() = nb::none(), nb::arg("memory").none() = nb::none(), nb::arg("persist") = 0.0,
+        nb::rv_policy::take_ownership);
+
+  m.def("_collide_plane",
+        [](const PyMesh& a, const Mat3& rot_a, const Vec3& pos_a, const Mat3& rot_p, const Vec3& pos_p, double margin,
+           int max_contacts, PyMemory* memory, double persist) {
+          const Pose pa = to_pose(rot_a, pos_a, "pose_a");
+          const Pose pp = to_pose(rot_p, pos_p, "pose_plane");
+          const CollideOptions o = options_of(margin, max_contacts, persist);
+          auto out = std::make_unique<PyContacts>();
+          std::shared_ptr<const MeshBvh> keep_a = a.bvh;
+          nb::gil_scoped_release release;
+          const auto lock_memory = hold(memory ? &memory->busy : nullptr);
+          collide_plane(*keep_a, pa, pp, o, out->r, memory ? &memory->memory : nullptr);
+          return out.release();
+        },
+        nb::arg("mesh_a"), nb::arg("rot_a"), nb::arg("pos_a"), nb::arg("rot_p"), nb::arg("pos_p"), nb::arg("margin") = 0.0,
+        nb::arg("max_contacts") = 4, nb::arg("memory").none() = nb::none(), nb::arg("persist") = 0.0,
         nb::rv_policy::take_ownership);
 }
 

@@ -179,6 +179,29 @@ def test_persistence_carries_a_slow_pairs_contacts_and_queries_beyond_the_tolera
         kcbp.collide(ring, None, ball, at(0), memory=memory, persist="lots")
 
 
+def test_collide_plane_gives_the_vertices_below_a_plane_and_a_memory_keeps_them(cube):
+    """The cube 0.01 below the plane z = 0 (its bottom face's four corners), a tilted plane, apart,
+    and a ContactMemory that keeps the set along a jitter."""
+    c = kcbp.collide_plane(cube, ([0, 0, 0.49], [1, 0, 0, 0]), None)
+    assert len(c) == 4 and c.intersect
+    np.testing.assert_allclose(c.dist, -0.01, atol=1e-12)
+    np.testing.assert_allclose(c.normal, [[0, 0, -1]] * 4, atol=1e-12)
+    np.testing.assert_allclose(c.pos[:, 2], -0.005, atol=1e-12)
+    a = np.radians(30)
+    tilted = ([0, 0, 0], [np.cos(a / 2), np.sin(a / 2), 0, 0])
+    t = kcbp.collide_plane(cube, None, tilted)
+    assert t.dist[0] == pytest.approx(-0.5 * (np.cos(a) + np.sin(a)), abs=1e-12)
+    assert len(kcbp.collide_plane(cube, ([0, 0, 0.6], [1, 0, 0, 0]), None)) == 0
+    assert len(kcbp.collide_plane(cube, ([0, 0, 0.6], [1, 0, 0, 0]), None, margin=0.2)) == 4
+    memory = kcbp.ContactMemory()
+    first = kcbp.collide_plane(cube, ([0, 0, 0.49], [1, 0, 0, 0]), None, memory=memory)
+    assert memory.count == 4
+    again = kcbp.collide_plane(cube, ([1e-9, 0, 0.49], [1, 0, 0, 0]), None, memory=memory, persist=3e-5)
+    assert again.stats["from_memory"] and _same_set(first, again)
+    with pytest.raises(ValueError, match="max_contacts"):
+        kcbp.collide_plane(cube, None, None, max_contacts=0)
+
+
 def _same_set(x, y, tol=1e-4):
     return len(x) == len(y) and all(np.min(np.linalg.norm(y.pos - p, axis=1)) < tol for p in x.pos)
 
