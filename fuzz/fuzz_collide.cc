@@ -141,17 +141,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (mode & 128) {
       // The ring against a plane at pose pb, with and without a memory: within the cap and the
       // margin, finite, unit normals along the plane's -z; the memory never costs depth.
+      // (A memory of its own: one memory belongs to one pair of shapes, and the ball's, at the
+      // same relative pose, would be carried as the plane's.)
+      static kcbp::ContactMemory plane_memory;
       kcbp::CollideResult plain_plane, kept_plane;
       o.persist = 0;
       kcbp::collide_plane(*shapes.ring, pa, pb, o, plain_plane);
       o.persist = 3e-5;
-      kcbp::collide_plane(*shapes.ring, pa, pb, o, kept_plane, &memory);
+      kcbp::collide_plane(*shapes.ring, pa, pb, o, kept_plane, &plane_memory);
       o.persist = 0;
       for (const auto* res : {&plain_plane, &kept_plane}) {
         if (static_cast<int>(res->contacts.size()) > o.max_contacts) __builtin_trap();
+        // A carried contact keeps the normal it was found with: off the plane's by the pair's turn
+        // since, under the tolerance (3e-5 of the ring's size over a reach of about that size).
+        const double normal_tol = res->stats.from_contact_memory ? 1e-4 : 1e-6;
         for (const auto& c : res->contacts)
           if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || c.dist > o.margin + 1e-9 ||
-              glm::length(c.normal + pb.rotation[2]) > 1e-6)
+              glm::length(c.normal + pb.rotation[2]) > normal_tol)
             __builtin_trap();
       }
       if (!kept_plane.stats.from_contact_memory && kept_plane.contacts.empty() != plain_plane.contacts.empty()) __builtin_trap();
