@@ -233,8 +233,12 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
                                                    radius, std::min(a.length_scale, 2 * radius), f.rotation, f.translation);
     if (use.from_list) {
       out.stats.from_candidate_cache = true;
+      // A sphere's listed leaves go straight to their triangles, whose own plane and closest-point
+      // tests reject what the node test would have (it is conservative: a leaf it culls holds no
+      // triangle within the margin of the sphere, whose distance is exact), so the answer is the
+      // same; the node tests cost more than they saved on a resting sphere's few leaves.
       for (const auto& entry : cache->candidates)
-        if (node_passes(entry.first, sep, cull_sep)) leaf(a.nodes[entry.first]);
+        if (sphere || node_passes(entry.first, sep, cull_sep)) leaf(a.nodes[entry.first]);
     } else {
       cache->a = &a, cache->b = nullptr, cache->margin = o.margin, cache->primitive = prim;
       traverse(cache->skin, cache->skin > 0 ? &cache->candidates : nullptr);  // skin 0 (moving fast): plain, no list
