@@ -4,7 +4,9 @@
 // ratios the issue targets. set_change% is how often the contacts between objects (not the
 // floor's) changed from one step to the next after the timed steps: a resting scene's should be 0.
 // rest_us times the same number of steps again once every scene is at rest (from 5 s on; not with
-// --quick), where the first timing may still catch an object rocking into place.
+// --quick), where the first timing may still catch an object rocking into place; carried% is, in as
+// many untimed steps after that, the share of kcbp pairs in contact whose contacts persistence
+// carried rather than queried.
 //
 // usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
 #include <algorithm>
@@ -28,6 +30,7 @@ struct Timing {
   int ncon = 0;
   double set_changes = 0;  // percent of steps after the timed ones whose contact set changed
   double rest_us = -1;     // step time once at rest (after kRestAfter seconds), where measured
+  double carried = -1;     // at rest, untimed: percent of the pairs in contact that carried their contacts (persistence)
   std::string error;
 };
 
@@ -65,6 +68,18 @@ Timing Measure(const std::string& path, Variant variant, bool decomposition, dou
     const auto rest_start = std::chrono::steady_clock::now();
     for (int i = 0; i < steps; ++i) ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
     t.rest_us = 1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - rest_start).count() / steps;
+    if (m->nplugin > 0) {
+      // Untimed, as many steps again: how much of the at-rest figure is persistence's.
+      int carried = 0, in_contact = 0;
+      std::vector<mjtNum> before(d->plugin_state, d->plugin_state + m->plugin_statenum[0]);
+      for (int i = 0; i < steps; ++i) {
+        ScriptedControls(m.get(), d.get()), mj_step(m.get(), d.get());
+        const CarriedPairs c = CountCarried(m.get(), before, d.get());
+        carried += c.carried, in_contact += c.in_contact;
+        before.assign(d->plugin_state, d->plugin_state + m->plugin_statenum[0]);
+      }
+      t.carried = in_contact > 0 ? 100.0 * carried / in_contact : 0.0;
+    }
   }
   t.ok = true;
   return t;
@@ -130,7 +145,8 @@ int main(int argc, char** argv) {
   if (quick) steps = std::max(20, steps / 10);
   LoadKcbpPlugin();
 
-  std::printf("%-18s %-14s %11s %11s %6s %12s %11s\n", "scene", "variant", "compile_ms", "step_us", "ncon", "set_change%", "rest_us");
+  std::printf("%-18s %-14s %11s %11s %6s %12s %11s %9s\n", "scene", "variant", "compile_ms", "step_us", "ncon", "set_change%", "rest_us",
+              "carried%");
   std::vector<std::string> ratios;
   for (const Scene& s : scenes) {
     std::string path = ScenePath(s.file);
@@ -146,8 +162,11 @@ int main(int argc, char** argv) {
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
     const double cold_kcbp = ColdCompileMs(path, Variant::kKcbp), cold_hull = ColdCompileMs(path, Variant::kHull);
     auto row = [&](const char* name, const Timing& t) {
-      if (t.ok && t.rest_us >= 0)
-        std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11.1f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes, t.rest_us);
+      if (t.ok && t.rest_us >= 0 && t.carried >= 0)
+        std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11.1f %9.0f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes,
+                    t.rest_us, t.carried);
+      else if (t.ok && t.rest_us >= 0)
+        std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11.1f %9s\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes, t.rest_us, "-");
       else if (t.ok) std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11s\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes, "-");
       else std::printf("%-18s %-14s failed: %s\n", s.file, name, t.error.c_str());
     };

@@ -31,4 +31,19 @@ bool ContactSetChanged(const ContactPoints& before, const ContactPoints& now) {
   return false;
 }
 
+CarriedPairs CountCarried(const mjModel* m, const std::vector<mjtNum>& before, const mjData* d) {
+  CarriedPairs c;
+  if (m->nplugin < 1 || static_cast<int>(before.size()) != m->plugin_statenum[0]) return c;
+  const mjtNum* now = d->plugin_state + m->plugin_stateadr[0];
+  for (int s = 0; s + kSlotSize <= m->plugin_statenum[0]; s += kSlotSize) {
+    if (now[s] <= 0) continue;
+    ++c.in_contact;
+    bool found_at_same = true, last_moved = false;
+    for (int i = kSlotFoundAt; i < kSlotLast; ++i) found_at_same = found_at_same && now[s + i] == before[s + i];
+    for (int i = kSlotLast; i < kSlotHeader; ++i) last_moved = last_moved || now[s + i] != before[s + i];
+    c.carried += found_at_same && last_moved;
+  }
+  return c;
+}
+
 }  // namespace kcbp::sim

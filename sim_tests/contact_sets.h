@@ -21,4 +21,18 @@ ContactPoints AllContacts(const mjModel* m, const mjData* d);
 // far less than that); one that alternates between sets rocks.
 bool ContactSetChanged(const ContactPoints& before, const ContactPoints& now);
 
+// The kcbp instance's per-pair memory slots in plugin_state (mirrors plugin/contact_memory_state.h:
+// contact count, flags, the pose the contacts were found at, the pose at the last query, then the
+// contacts). A step that carried a pair's contacts (persistence) leaves the found-at pose as it
+// was and moves the last pose.
+inline constexpr int kSlotFoundAt = 4, kSlotLast = 19, kSlotHeader = 34, kSlotSize = kSlotHeader + 12 * 8;
+
+// Of the pairs of plugin instance 0 holding contacts now, how many carried them into this step
+// (`before`: plugin_state before the step).
+struct CarriedPairs {
+  int carried = 0;
+  int in_contact = 0;
+};
+CarriedPairs CountCarried(const mjModel* m, const std::vector<mjtNum>& before, const mjData* d);
+
 }  // namespace kcbp::sim

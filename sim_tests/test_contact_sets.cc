@@ -58,34 +58,26 @@ TEST_F(ContactSetTest, BallOnTorusRingKeepsItsContactSet) {
 
 // Persistence (config `persist`, on by default): at rest most steps carry the pair's contacts to
 // the new pose instead of querying, and the ball rests where it rests when every step queries,
-// as still. A carried step shows in the pair's slot (layout: plugin/contact_memory_state.h): the
-// pose its contacts were found at (entries 4-18) stays while its last pose (19-33) moves.
-constexpr int kFoundAt = 4, kLast = 19, kHeader = 34, kSlot = kHeader + 12 * 8;
+// as still. A carried step shows in the pair's slot (contact_sets.h: CountCarried).
 struct Carried {
   int steps = 0;       // steps that carried the contacts
   double z = 0;        // the ball's height at the end
   double fastest = 0;  // largest |qvel| entry
 };
 
-// Steps to 5 s, then counts over the next second in the slot of the one pair then in contact
-// (the others, such as the object against the floor, hold nothing).
+// Steps to 5 s, then counts over the next second; one pair is in contact at a time (the others,
+// such as the object against the floor, hold nothing).
 Carried MeasureCarried(const mjModel* m, mjData* d) {
   while (d->time < 5.0) mj_step(m, d);
   Carried c;
-  int in_contact = -1;
-  for (int s = 0; s < m->plugin_statenum[0] / kSlot; ++s)
-    if (d->plugin_state[s * kSlot] > 0) in_contact = in_contact < 0 ? s : -2;
-  EXPECT_GE(in_contact, 0) << "one pair in contact";
-  if (in_contact < 0) return c;
-  const mjtNum* slot = d->plugin_state + in_contact * kSlot;
-  std::vector<mjtNum> before(slot, slot + kHeader);
+  const int n = m->plugin_statenum[0];
+  std::vector<mjtNum> before(d->plugin_state, d->plugin_state + n);
   while (d->time < 6.0) {
     mj_step(m, d);
-    const mjtNum* now = slot;
-    const bool found_at_same = std::equal(now + kFoundAt, now + kLast, before.begin() + kFoundAt);
-    const bool last_moved = !std::equal(now + kLast, now + kHeader, before.begin() + kLast);
-    c.steps += now[0] > 0 && found_at_same && last_moved;
-    before.assign(now, now + kHeader);
+    const CarriedPairs pairs = CountCarried(m, before, d);
+    EXPECT_EQ(pairs.in_contact, 1) << "one pair in contact";
+    c.steps += pairs.carried;
+    before.assign(d->plugin_state, d->plugin_state + n);
     for (int i = 0; i < m->nv; ++i) c.fastest = std::max(c.fastest, std::fabs(d->qvel[i]));
   }
   c.z = d->qpos[2];
@@ -95,7 +87,7 @@ Carried MeasureCarried(const mjModel* m, mjData* d) {
 TEST_F(ContactSetTest, RestingBallCarriesItsContactsAndRestsAsWhenQueried) {
   ModelPtr m = Scene("ball_torus.xml");
   ASSERT_TRUE(m);
-  ASSERT_EQ(m->plugin_statenum[0] % kSlot, 0) << "whole slots, one a pair";
+  ASSERT_EQ(m->plugin_statenum[0] % kSlotSize, 0) << "whole slots, one a pair";
   DataPtr d(mj_makeData(m.get()));
   const Carried on = MeasureCarried(m.get(), d.get());
   std::string error;
@@ -108,7 +100,6 @@ TEST_F(ContactSetTest, RestingBallCarriesItsContactsAndRestsAsWhenQueried) {
   EXPECT_NEAR(on.z, off.z, 20e-6);
   EXPECT_NEAR(on.z, 0.1063, 1e-3) << "the geometric rest height (ball_torus.xml)";
   EXPECT_LT(on.fastest, 2e-3);
-
 }
 
 // The same with the slot's frames swapped: a box lid declared before the ring it lies on, so the
@@ -131,7 +122,7 @@ TEST_F(ContactSetTest, LidDeclaredBeforeItsRingRestsTheSameCarried) {
   ModelPtr on = LoadXmlString(xml("3e-5"), &error), off = LoadXmlString(xml("0"), &error);
   ASSERT_TRUE(on && off) << error;
   ASSERT_LT(mj_name2id(on.get(), mjOBJ_GEOM, "lid"), mj_name2id(on.get(), mjOBJ_GEOM, "ring"));
-  ASSERT_EQ(on->plugin_statenum[0] % kSlot, 0) << "whole slots, one a pair";
+  ASSERT_EQ(on->plugin_statenum[0] % kSlotSize, 0) << "whole slots, one a pair";
   DataPtr d_on(mj_makeData(on.get())), d_off(mj_makeData(off.get()));
   const Carried carried = MeasureCarried(on.get(), d_on.get()), queried = MeasureCarried(off.get(), d_off.get());
   EXPECT_GT(carried.steps, 400) << "of 500 steps at rest";
