@@ -11,6 +11,7 @@
 // usage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]
 #include <algorithm>
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -114,6 +115,16 @@ double ColdCompileMs(const std::string& path, Variant variant) {
   return ms[ms.size() / 2];
 }
 
+// printf onto the end of *out.
+__attribute__((format(printf, 2, 3))) void Append(std::string* out, const char* format, ...) {
+  char line[256];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  *out += line;
+}
+
 struct Scene {
   const char* file;
   const char* decomposition;  // nullptr: object_sim ships none
@@ -176,36 +187,19 @@ int main(int argc, char** argv) {
     row("sdf", sdf);
     if (s.decomposition) row("decomposition", dec);
     if (kcbp.ok && hull.ok) {
-      char line[256];
-      std::snprintf(line, sizeof line, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull %5.2fx (cold cache %5.2fx: %.1f / %.1f ms)",
-                    s.file, kcbp.step_us / hull.step_us, kcbp.compile_ms / hull.compile_ms, cold_kcbp / cold_hull,
-                    cold_kcbp, cold_hull);
-      std::string r = line;
-      if (sdf.ok) {
-        std::snprintf(line, sizeof line, "  step sdf/kcbp %6.1fx  compile sdf/kcbp %5.2fx", sdf.step_us / kcbp.step_us,
-                      sdf.compile_ms / kcbp.compile_ms);
-        r += line;
-      }
-      if (dec.ok) {
-        std::snprintf(line, sizeof line, "  step decomposition/kcbp %5.2fx", dec.step_us / kcbp.step_us);
-        r += line;
-      }
+      std::string r;
+      Append(&r, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull %5.2fx (cold cache %5.2fx: %.1f / %.1f ms)", s.file,
+             kcbp.step_us / hull.step_us, kcbp.compile_ms / hull.compile_ms, cold_kcbp / cold_hull, cold_kcbp, cold_hull);
+      if (sdf.ok) Append(&r, "  step sdf/kcbp %6.1fx  compile sdf/kcbp %5.2fx", sdf.step_us / kcbp.step_us, sdf.compile_ms / kcbp.compile_ms);
+      if (dec.ok) Append(&r, "  step decomposition/kcbp %5.2fx", dec.step_us / kcbp.step_us);
       if (kcbp.rest_us > 0 && hull.rest_us > 0) {
-        std::snprintf(line, sizeof line, "  at rest: kcbp/hull %6.2fx", kcbp.rest_us / hull.rest_us);
-        r += line;
-        if (sdf.ok && sdf.rest_us > 0) {
-          std::snprintf(line, sizeof line, " sdf/kcbp %6.1fx", sdf.rest_us / kcbp.rest_us);
-          r += line;
-        }
+        Append(&r, "  at rest: kcbp/hull %6.2fx", kcbp.rest_us / hull.rest_us);
+        if (sdf.ok && sdf.rest_us > 0) Append(&r, " sdf/kcbp %6.1fx", sdf.rest_us / kcbp.rest_us);
       }
       if (queried.ok) {
         // Every step queried (no persistence): the exact path's own figures.
-        std::snprintf(line, sizeof line, "  persist=0: kcbp/hull %6.2fx", queried.step_us / hull.step_us);
-        r += line;
-        if (queried.rest_us > 0 && hull.rest_us > 0) {
-          std::snprintf(line, sizeof line, " at rest %6.2fx", queried.rest_us / hull.rest_us);
-          r += line;
-        }
+        Append(&r, "  persist=0: kcbp/hull %6.2fx", queried.step_us / hull.step_us);
+        if (queried.rest_us > 0 && hull.rest_us > 0) Append(&r, " at rest %6.2fx", queried.rest_us / hull.rest_us);
       }
       ratios.push_back(r);
     }

@@ -61,7 +61,7 @@ TEST_F(ContactSetTest, BallOnTorusRingKeepsItsContactSet) {
 // as still. A carried step shows in the pair's slot (contact_sets.h: CountCarried).
 struct Carried {
   int steps = 0;       // steps that carried the contacts
-  double z = 0;        // the ball's height at the end
+  double z = 0;        // the body's height at the end
   double fastest = 0;  // largest |qvel| entry
 };
 
@@ -84,22 +84,26 @@ Carried MeasureCarried(const mjModel* m, mjData* d) {
   return c;
 }
 
+// With persist on (`on`) most resting steps carry the pair's contacts and with persist 0 (`off`)
+// none do; the body rests as high either way (within 20 um), at `z` (within 1 mm), and still.
+void ExpectCarriedAndRestingAsQueried(const mjModel* on, const mjModel* off, double z, const char* where) {
+  DataPtr d_on(mj_makeData(on)), d_off(mj_makeData(off));
+  const Carried carried = MeasureCarried(on, d_on.get()), queried = MeasureCarried(off, d_off.get());
+  EXPECT_GT(carried.steps, 400) << "of 500 steps at rest (measured: 497 for the ball)";
+  EXPECT_EQ(queried.steps, 0);
+  EXPECT_NEAR(carried.z, queried.z, 20e-6);
+  EXPECT_NEAR(carried.z, z, 1e-3) << where;
+  EXPECT_LT(carried.fastest, 2e-3);
+}
+
 TEST_F(ContactSetTest, RestingBallCarriesItsContactsAndRestsAsWhenQueried) {
   ModelPtr m = Scene("ball_torus.xml");
   ASSERT_TRUE(m);
   ASSERT_EQ(m->plugin_statenum[0] % kSlotSize, 0) << "whole slots, one a pair";
-  DataPtr d(mj_makeData(m.get()));
-  const Carried on = MeasureCarried(m.get(), d.get());
   std::string error;
-  ModelPtr off_model = LoadSceneWithConfig("ball_torus.xml", "persist", "0", &error);
-  ASSERT_TRUE(off_model) << error;
-  DataPtr d_off(mj_makeData(off_model.get()));
-  const Carried off = MeasureCarried(off_model.get(), d_off.get());
-  EXPECT_GT(on.steps, 400) << "of 500 steps at rest (measured: 497)";
-  EXPECT_EQ(off.steps, 0);
-  EXPECT_NEAR(on.z, off.z, 20e-6);
-  EXPECT_NEAR(on.z, 0.1063, 1e-3) << "the geometric rest height (ball_torus.xml)";
-  EXPECT_LT(on.fastest, 2e-3);
+  ModelPtr off = LoadSceneWithConfig("ball_torus.xml", "persist", "0", &error);
+  ASSERT_TRUE(off) << error;
+  ExpectCarriedAndRestingAsQueried(m.get(), off.get(), 0.1063, "the geometric rest height (ball_torus.xml)");
 }
 
 // The same with the slot's frames swapped: a box lid declared before the ring it lies on, so the
@@ -123,18 +127,9 @@ TEST_F(ContactSetTest, LidDeclaredBeforeItsRingRestsTheSameCarried) {
   ASSERT_TRUE(on && off) << error;
   ASSERT_LT(mj_name2id(on.get(), mjOBJ_GEOM, "lid"), mj_name2id(on.get(), mjOBJ_GEOM, "ring"));
   ASSERT_EQ(on->plugin_statenum[0] % kSlotSize, 0) << "whole slots, one a pair";
-  DataPtr d_on(mj_makeData(on.get())), d_off(mj_makeData(off.get()));
-  const Carried carried = MeasureCarried(on.get(), d_on.get()), queried = MeasureCarried(off.get(), d_off.get());
-  EXPECT_GT(carried.steps, 400) << "of 500 steps at rest";
-  EXPECT_EQ(queried.steps, 0);
-  EXPECT_NEAR(carried.z, queried.z, 20e-6);
-  EXPECT_NEAR(carried.z, 0.05, 1e-3) << "on the ring's top (0.04) by the lid's half thickness, not through it";
-  EXPECT_LT(carried.fastest, 2e-3);
+  ExpectCarriedAndRestingAsQueried(on.get(), off.get(), 0.05, "on the ring's top (0.04) by the lid's half thickness, not through it");
 }
 
-// The integration state (mjSTATE_INTEGRATION: full physics, plugin state included, and the
-// solver's warmstart) saved mid-contact and restored into another mjData, one with a different
-// history, continues bit for bit as the original did.
 // A bowl standing on the floor on its foot ring: MuJoCo's plane-mesh collision re-chooses four of
 // the ring's equally deep hull vertices every step, and the bowl rocks on its own; kcbp's plane
 // contacts (config plane, kcbp by default) are kept by the memory, and it stands still.
@@ -197,6 +192,9 @@ void ExpectSavedStateContinues(const mjModel* m, mjData* a, mjData* b) {
   }
 }
 
+// The integration state (mjSTATE_INTEGRATION: full physics, plugin state included, and the
+// solver's warmstart) saved mid-contact and restored into another mjData, one with a different
+// history, continues bit for bit as the original did.
 TEST_F(ContactSetTest, SavedStateContinuesIdenticallyElsewhere) {
   ModelPtr m = Scene("ball_torus.xml");
   ASSERT_TRUE(m);

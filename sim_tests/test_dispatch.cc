@@ -75,6 +75,15 @@ Result Simulate() {
   return r;
 }
 
+// The same trajectory and contacts, bit for bit.
+void ExpectSameSteps(const Result& a, const Result& b) {
+  ASSERT_EQ(a.qpos.size(), b.qpos.size());
+  EXPECT_EQ(std::memcmp(a.qpos.data(), b.qpos.data(), a.qpos.size() * sizeof(mjtNum)), 0);
+  ASSERT_EQ(a.contact_dist.size(), b.contact_dist.size());
+  EXPECT_EQ(std::memcmp(a.contact_dist.data(), b.contact_dist.data(), a.contact_dist.size() * sizeof(mjtNum)), 0);
+  EXPECT_EQ(a.contacts, b.contacts);
+}
+
 TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
   const mjfCollision before_plane_entry = mjCOLLISIONFUNC[mjGEOM_PLANE][mjGEOM_MESH];
   Result before = Simulate();
@@ -82,12 +91,7 @@ TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
   LoadKcbpPlugin();
   ASSERT_NE(mjp_getPlugin("kcbp.collision", nullptr), nullptr);
   Result after = Simulate();
-  ASSERT_EQ(before.qpos.size(), after.qpos.size());
-  EXPECT_EQ(std::memcmp(before.qpos.data(), after.qpos.data(), before.qpos.size() * sizeof(mjtNum)), 0);
-  ASSERT_EQ(before.contact_dist.size(), after.contact_dist.size());
-  EXPECT_EQ(std::memcmp(before.contact_dist.data(), after.contact_dist.data(),
-                        before.contact_dist.size() * sizeof(mjtNum)), 0);
-  EXPECT_EQ(before.contacts, after.contacts);
+  ExpectSameSteps(before, after);
   ASSERT_EQ(before.distances.size(), after.distances.size());
   EXPECT_EQ(std::memcmp(before.distances.data(), after.distances.data(), before.distances.size() * sizeof(mjtNum)), 0)
       << "mj_geomDistance changed with the plugin loaded and no kcbp model alive";
@@ -98,14 +102,8 @@ TEST(DispatchTest, ModelsWithoutKcbpAreBitIdenticalWithPluginLoaded) {
   ASSERT_TRUE(kcbp_model) << error;
   DataPtr kcbp_data(mj_makeData(kcbp_model.get()));
   ASSERT_NE(mjCOLLISIONFUNC[mjGEOM_PLANE][mjGEOM_MESH], before_plane_entry);
-  Result during = Simulate();
-  ASSERT_EQ(before.qpos.size(), during.qpos.size());
-  EXPECT_EQ(std::memcmp(before.qpos.data(), during.qpos.data(), before.qpos.size() * sizeof(mjtNum)), 0);
-  ASSERT_EQ(before.contact_dist.size(), during.contact_dist.size());
-  EXPECT_EQ(std::memcmp(before.contact_dist.data(), during.contact_dist.data(),
-                        before.contact_dist.size() * sizeof(mjtNum)), 0);
+  ExpectSameSteps(before, Simulate());
 }
-
 
 TEST(DispatchTest, KcbpEntriesAreInTheTableOnlyWhileAKcbpModelIsAlive) {
   LoadKcbpPlugin();

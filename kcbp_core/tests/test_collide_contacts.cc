@@ -33,6 +33,17 @@ Pose at(glm::dvec3 t) {
 
 const Contact& deepest(const CollideResult& r) { return r.contacts.front(); }
 
+// Whether two answers hold the same contacts (every position of one within 1e-3 of one of the other's).
+bool same_contact_set(const CollideResult& x, const CollideResult& y) {
+  if (x.contacts.size() != y.contacts.size()) return false;
+  for (const Contact& c : x.contacts) {
+    bool matched = false;
+    for (const Contact& e : y.contacts) matched = matched || glm::length(c.pos - e.pos) < 1e-3;
+    if (!matched) return false;
+  }
+  return true;
+}
+
 TEST(Contacts, TessellatedSpheresGiveDepthAndNormalOfTheCentreLine) {
   const TriMesh ma = test::icosphere(4, 1.0), mb = test::icosphere(4, 0.7);
   const double tol = 2 * (chordal_error(ma, 1.0) + chordal_error(mb, 0.7));
@@ -228,15 +239,6 @@ TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
     p.rotation = glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, std::cos(a), std::sin(a)), glm::dvec3(0, -std::sin(a), std::cos(a)));
     return p;
   };
-  auto same_set = [](const CollideResult& x, const CollideResult& y) {
-    if (x.contacts.size() != y.contacts.size()) return false;
-    for (const Contact& c : x.contacts) {
-      bool matched = false;
-      for (const Contact& e : y.contacts) matched = matched || glm::length(c.pos - e.pos) < 1e-3;
-      if (!matched) return false;
-    }
-    return true;
-  };
   int changes_plain = 0, changes_memory = 0;
   ContactMemory memory;
   CollideResult prev_plain, prev_memory, r;
@@ -244,13 +246,13 @@ TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
     const Pose p = jittered();
     collide(*torus, Pose{}, *ball, p, four, r);
     ASSERT_EQ(r.contacts.size(), 4u);
-    if (i > 0) changes_plain += !same_set(r, prev_plain);
+    if (i > 0) changes_plain += !same_contact_set(r, prev_plain);
     prev_plain = r;
     collide(*torus, Pose{}, *ball, p, four, r, nullptr, &memory);
     ASSERT_EQ(r.contacts.size(), 4u);
     ASSERT_EQ(memory.count, 4);
     for (const Contact& c : r.contacts) EXPECT_LT(c.dist, 0.0);
-    if (i > 0) changes_memory += !same_set(r, prev_memory);
+    if (i > 0) changes_memory += !same_contact_set(r, prev_memory);
     prev_memory = r;
   }
   EXPECT_GT(changes_plain, 5) << "the ring's set changes under jitter without memory (the case memory is for)";
@@ -389,15 +391,6 @@ TEST(Plane, VerticesBelowThePlaneWithTheirDepthsAndAMemoryThatKeepsTheSet) {
   const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> jitter(-1.0, 1.0);
-  auto same_set = [](const CollideResult& x, const CollideResult& y) {
-    if (x.contacts.size() != y.contacts.size()) return false;
-    for (const Contact& c : x.contacts) {
-      bool matched = false;
-      for (const Contact& e : y.contacts) matched = matched || glm::length(c.pos - e.pos) < 1e-3;
-      if (!matched) return false;
-    }
-    return true;
-  };
   ContactMemory memory;
   CollideResult prev_plain, prev_memory;
   int changes_plain = 0, changes_memory = 0;
@@ -410,11 +403,11 @@ TEST(Plane, VerticesBelowThePlaneWithTheirDepthsAndAMemoryThatKeepsTheSet) {
     p.rotation = glm::dmat3(1.0) + std::sin(b) * kx + (1 - std::cos(b)) * (kx * kx);  // Rodrigues
     collide_plane(*torus, p, Pose{}, o, r);
     ASSERT_EQ(r.contacts.size(), 4u);
-    if (i > 0) changes_plain += !same_set(r, prev_plain);
+    if (i > 0) changes_plain += !same_contact_set(r, prev_plain);
     prev_plain = r;
     collide_plane(*torus, p, Pose{}, o, r, &memory);
     ASSERT_EQ(r.contacts.size(), 4u);
-    if (i > 0) changes_memory += !same_set(r, prev_memory);
+    if (i > 0) changes_memory += !same_contact_set(r, prev_memory);
     prev_memory = r;
   }
   EXPECT_GT(changes_plain, 5) << "the ring's vertices tie: re-chosen, the set changes";
