@@ -51,6 +51,13 @@ RelativePose relative_pose(const Pose& a, const Pose& b, const char* what) {
   return f;
 }
 
+void check_options(const CollideOptions& o, const char* what) {
+  const std::string w(what);
+  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError(w + ": margin must be finite and >= 0, got " + std::to_string(o.margin));
+  if (o.max_contacts < 1) throw InputError(w + ": max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
+  if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError(w + ": persist must be finite and >= 0, got " + std::to_string(o.persist));
+}
+
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
                      double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory) {
   if (!memory || !remembered_contacts(candidates, o.max_contacts, spacing, f, size, *memory, result.contacts))

@@ -78,6 +78,9 @@ std::vector<uint32_t> deepest_first(const std::vector<ContactCandidate>& candida
 void spread_contacts(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& order, int max_contacts,
                      double spacing, std::vector<uint32_t>& kept);
 
+// Throws InputError (naming `what`) for a negative or non-finite margin or persist, or a cap under one.
+void check_options(const CollideOptions& o, const char* what);
+
 // Writes the reduced contacts of `candidates` (A frame) into result in the world frame. With a
 // memory (kcbp/collide.h: ContactMemory), the remembered contacts first where they still hold
 // (`size`: the smaller shape's, which scales the matching distance), then the memory is

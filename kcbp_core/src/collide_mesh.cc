@@ -392,12 +392,6 @@ struct MeshQueryScratch {
   SlabFrame slabs_a, slabs_b;
 };
 
-void check_options(const CollideOptions& o) {
-  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide: margin must be finite and >= 0, got " + std::to_string(o.margin));
-  if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
-  if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError("collide: persist must be finite and >= 0, got " + std::to_string(o.persist));
-}
-
 }  // namespace
 
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b, const CollideOptions& o,
@@ -407,7 +401,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   out.pairs.clear();
   out.stats = QueryStats{};
   out.separation = 0.0;
-  check_options(o);
+  detail::check_options(o, "collide");
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   const BvhNode& root_b = b.nodes[0];
   const double reach_b = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);  // |x| <= |c| + r over B's points

@@ -12,7 +12,6 @@
 #include <glm/geometric.hpp>
 
 #include "collide_internal.h"
-#include "kcbp/error.h"
 #include "thread_scratch.h"
 
 namespace kcbp {
@@ -33,9 +32,7 @@ int collide_plane(const MeshBvh& a, const Pose& pose_a, const Pose& pose_plane, 
   out.pairs.clear();
   out.stats = QueryStats{};
   out.separation = 0.0;
-  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide_plane: margin must be finite and >= 0");
-  if (o.max_contacts < 1) throw InputError("collide_plane: max_contacts must be >= 1");
-  if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError("collide_plane: persist must be finite and >= 0");
+  detail::check_options(o, "collide_plane");
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_plane, "collide_plane");
   const glm::dvec3 n = f.rotation[2], origin = f.translation;  // the plane's normal and a point of it, A's frame
   // The plane's points near A lie within |origin| + A's reach of the plane's origin.

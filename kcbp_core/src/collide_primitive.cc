@@ -10,7 +10,6 @@
 
 #include "coherence.h"
 #include "collide_internal.h"
-#include "kcbp/error.h"
 #include "kcbp/primitive_sdf.h"
 #include "thread_scratch.h"
 
@@ -100,9 +99,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
   out.contacts.clear();
   out.pairs.clear();
   out.stats = QueryStats{};
-  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError("collide: margin must be finite and >= 0");
-  if (o.max_contacts < 1) throw InputError("collide: max_contacts must be >= 1");
-  if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError("collide: persist must be finite and >= 0");
+  detail::check_options(o, "collide");
   check_primitive(prim);
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, primitive)");
   const double radius = bounding_radius(prim), sep = o.margin + a.cull_slop;
