@@ -51,6 +51,14 @@ RelativePose relative_pose(const Pose& a, const Pose& b, const char* what) {
   return f;
 }
 
+void clear_result(CollideResult& out) {
+  out.intersect = false;
+  out.contacts.clear();
+  out.pairs.clear();
+  out.stats = QueryStats{};
+  out.separation = 0.0;
+}
+
 void check_options(const CollideOptions& o, const char* what) {
   const std::string w(what);
   if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError(w + ": margin must be finite and >= 0, got " + std::to_string(o.margin));

@@ -78,6 +78,10 @@ std::vector<uint32_t> deepest_first(const std::vector<ContactCandidate>& candida
 void spread_contacts(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& order, int max_contacts,
                      double spacing, std::vector<uint32_t>& kept);
 
+// Empties a result for a new query: no contacts or pairs, zero stats and separation (a result
+// reused from a mesh-mesh query must not keep that query's separation bound).
+void clear_result(CollideResult& out);
+
 // Throws InputError (naming `what`) for a negative or non-finite margin or persist, or a cap under one.
 void check_options(const CollideOptions& o, const char* what);
 

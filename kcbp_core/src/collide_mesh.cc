@@ -396,11 +396,7 @@ struct MeshQueryScratch {
 
 int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& pose_b, const CollideOptions& o,
             CollideResult& out, CandidateCache* cache, ContactMemory* memory) {
-  out.intersect = false;
-  out.contacts.clear();
-  out.pairs.clear();
-  out.stats = QueryStats{};
-  out.separation = 0.0;
+  detail::clear_result(out);
   detail::check_options(o, "collide");
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   const BvhNode& root_b = b.nodes[0];

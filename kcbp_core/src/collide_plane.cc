@@ -27,11 +27,7 @@ struct PlaneQueryScratch {
 
 int collide_plane(const MeshBvh& a, const Pose& pose_a, const Pose& pose_plane, const CollideOptions& o,
                   CollideResult& out, ContactMemory* memory) {
-  out.intersect = false;
-  out.contacts.clear();
-  out.pairs.clear();
-  out.stats = QueryStats{};
-  out.separation = 0.0;
+  detail::clear_result(out);
   detail::check_options(o, "collide_plane");
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_plane, "collide_plane");
   const glm::dvec3 n = f.rotation[2], origin = f.translation;  // the plane's normal and a point of it, A's frame

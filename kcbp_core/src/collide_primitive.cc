@@ -95,10 +95,7 @@ struct PrimitiveQueryScratch {
 
 int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const Pose& pose_b,
             const CollideOptions& o, CollideResult& out, CandidateCache* cache, ContactMemory* memory) {
-  out.intersect = false;
-  out.contacts.clear();
-  out.pairs.clear();
-  out.stats = QueryStats{};
+  detail::clear_result(out);
   detail::check_options(o, "collide");
   check_primitive(prim);
   const detail::RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, primitive)");
