@@ -22,8 +22,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   data += 4, size -= 4;
   std::vector<glm::dvec3> points(size / 24);
   if (!points.empty()) std::memcpy(points.data(), data, points.size() * 24);
-  // Small byte patterns also as coordinates on a coarse lattice: lots of exact ties and flat sets.
+  // A NaN first coordinate switches to small byte patterns as coordinates on a coarse lattice
+  // instead: lots of exact ties and flat sets (and no NaN, which would stop at the input check).
   if (!points.empty() && std::isnan(points[0].x)) {
+    points.clear();
     for (size_t i = 0; i < size / 3 && i < 4096; ++i) points.emplace_back(data[3 * i] % 5, data[3 * i + 1] % 3, data[3 * i + 2] % 2);
   }
   try {

@@ -150,16 +150,20 @@ std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std
     }
     if (longest <= 0) break;
     for (size_t i = 0; i < trial.size(); ++i) trial[i] = glm::normalize(trial[i] + (step / longest) * dir[i]);
-    // Re-aim planes without a face at the vertex that sticks out most beyond the proxy points.
-    for (uint32_t r : best.redundant_planes) {
+    // Re-aim planes without a face at the vertex that sticks out most beyond the proxy points
+    // (found once: it is the same for every such plane, and each search costs vertices x points).
+    if (!best.redundant_planes.empty()) {
       double worst = 0.0;
+      glm::dvec3 aim(0.0);
       for (const auto& v : best.vertices) {
         const glm::dvec3 u = glm::normalize(v - centre);
         double support = -INFINITY;
         for (const auto& q : proxy) support = std::max(support, glm::dot(u, q));
         const double excess = glm::dot(u, v) - support;
-        if (excess > worst) worst = excess, trial[r] = u;
+        if (excess > worst) worst = excess, aim = u;
       }
+      if (worst > 0)
+        for (uint32_t r : best.redundant_planes) trial[r] = aim;
     }
     try {
       Polytope candidate = polytope_of(proxy, trial, *search);

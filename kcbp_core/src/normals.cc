@@ -64,11 +64,15 @@ std::vector<glm::dvec3> cluster_normals(const std::vector<HullFace>& faces, int 
       } else {
         // Empty cluster: move it to the face worst represented by its centre (area x (1 - cos)),
         // which is not already a centre. Deterministic: first such face wins ties.
+        // The taken test costs k, so it runs only for a face that would beat the worst so far:
+        // with k = 1024 and hundreds of empty clusters, testing every face made a build take minutes.
         double worst = 0.0;
+        auto taken = [&](const glm::dvec3& n) {
+          return std::any_of(centres.begin(), centres.end(), [&](const glm::dvec3& m) { return glm::dot(m, n) > 1 - kSameDirection; });
+        };
         for (size_t f = 0; f < faces.size(); ++f) {
           const double cost = faces[f].area * (1.0 - glm::dot(centres[label[f]], faces[f].normal));
-          const bool taken = std::any_of(centres.begin(), centres.end(), [&](const glm::dvec3& m) { return glm::dot(m, faces[f].normal) > 1 - kSameDirection; });
-          if (cost > worst && !taken) worst = cost, next = faces[f].normal;
+          if (cost > worst && !taken(faces[f].normal)) worst = cost, next = faces[f].normal;
         }
         if (worst > 0) ++status.empty_clusters_reseeded;
       }
