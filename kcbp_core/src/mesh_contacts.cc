@@ -99,7 +99,19 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
                      const Marks& cut, Scratch& sc, std::vector<std::pair<uint32_t, glm::dvec3>>& out) {
   const std::vector<glm::dvec3>& normal_b = sc.geometry.normal_b;
   auto pos = [&](uint32_t v) { return b_side ? f.apply(m.vertices[v]) : m.vertices[v]; };
-  // Votes of each seed: inside when on the inner side of every cut through its triangles.
+  // Votes of each seed: inside when on the inner side of every cut through its triangles. Exact
+  // where the other surface is convex near the seed; where it is concave or a saddle a far cut's
+  // plane can pass the other way, and the seed is lost although inside (known limit: a bowl
+  // nested in a bowl misses a 0.9 mm deep vertex at about half of its steps, a ball on a torus
+  // ring loses its deepest vertices). Tried and dropped: the side of the seed's nearest cut, which
+  // is exact (the segment from the seed to its triangle's nearest crossing point crosses the
+  // other surface once; where the crossing passes over an edge of the other mesh the edge's
+  // convexity decides). It calmed the bowl stack tenfold (|qvel| at rest 0.1 -> 1e-2) but, with
+  // the deepest vertices of a ring now counted, a ring-shaped patch's one normal along the axis
+  // made the ball on the torus ring rock at up to 0.2 rad/s (1e-3 now; 1e-2 -> 0.1 on a finer
+  // torus), whatever the memory's thresholds; splitting such patches by their faces' normals
+  // (a cube map of A's normals) left the helical nut patch without support. Doing it needs a
+  // contact model for curved patches first.
   Marks& votes = sc.votes;
   votes.clear(m.vertices.size());
   sc.seeds.clear();
