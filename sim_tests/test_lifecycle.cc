@@ -1,5 +1,6 @@
-// One build per model shared by every mjData; mj_copyData, mj_resetData, several models, the
-// thread pool and loading the library twice give the same trajectories as the plain path.
+// One build per model shared by every mjData; mj_copyData, mj_resetData, a model saved as MJB
+// and loaded back, several models, the thread pool and loading the library twice give the same
+// trajectories as the plain path.
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -108,6 +109,24 @@ TEST_F(LifecycleTest, CopyDataContinuesIdentically) {
   Trajectory(m.get(), d.get(), 150);
   DataPtr copy(mj_copyData(nullptr, m.get(), d.get()));
   EXPECT_TRUE(BitIdentical(Trajectory(m.get(), d.get(), 150), Trajectory(m.get(), copy.get(), 150)));
+}
+
+// A model saved as MJB and loaded back keeps its kcbp instance (config and geom assignments
+// travel in the binary) and builds again on load: it steps as the model it came from, with the
+// ball in the torus's hole (on the hull's top it would rest at z 0.16).
+TEST_F(LifecycleTest, BinaryModelStepsAsItsSource) {
+  std::string error;
+  ModelPtr m = LoadXmlString(TorusBallXml(UniqueK(21)), &error);
+  ASSERT_TRUE(m) << error;
+  std::vector<char> mjb(static_cast<size_t>(mj_sizeModel(m.get())));
+  mj_saveModel(m.get(), nullptr, mjb.data(), static_cast<mjtSize>(mjb.size()));
+  ModelPtr loaded(mj_loadModelBuffer(mjb.data(), static_cast<mjtSize>(mjb.size())));
+  ASSERT_TRUE(loaded);
+  EXPECT_EQ(loaded->nplugin, 1);
+  DataPtr d(mj_makeData(m.get())), d_loaded(mj_makeData(loaded.get()));
+  const std::vector<mjtNum> source = Trajectory(m.get(), d.get(), 600);
+  EXPECT_TRUE(BitIdentical(source, Trajectory(loaded.get(), d_loaded.get(), 600)));
+  EXPECT_LT(d_loaded->qpos[2], 0.13);
 }
 
 TEST_F(LifecycleTest, ResetDataReplaysIdentically) {
