@@ -106,12 +106,15 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   // ring loses its deepest vertices). Tried and dropped: the side of the seed's nearest cut, which
   // is exact (the segment from the seed to its triangle's nearest crossing point crosses the
   // other surface once; where the crossing passes over an edge of the other mesh the edge's
-  // convexity decides). It calmed the bowl stack tenfold (|qvel| at rest 0.1 -> 1e-2) but, with
-  // the deepest vertices of a ring now counted, a ring-shaped patch's one normal along the axis
-  // made the ball on the torus ring rock at up to 0.2 rad/s (1e-3 now; 1e-2 -> 0.1 on a finer
-  // torus), whatever the memory's thresholds; splitting such patches by their faces' normals
-  // (a cube map of A's normals) left the helical nut patch without support. Doing it needs a
-  // contact model for curved patches first.
+  // convexity decides). It calmed the bowl stack tenfold (|qvel| at rest 0.1 -> 1e-2) but made
+  // the ball on the torus ring rock at up to 0.2 rad/s (1e-3 now; 1e-2 -> 0.1 on a finer torus),
+  // whatever the memory's thresholds: the ball's vertices now counted are the deepest (vertical
+  // chords of 0.7 mm against 0.25), the ring's C-shaped patch has one normal tilted 29 degrees
+  // where the surface's is 56, and its deepest contact jumps between vertices 100 degrees apart
+  // around the ring from step to step. Splitting curved patches by the cell of A's face normal
+  // (a cube map), each with its own normal, left the helical nut patch without support (it slid
+  // 2.8 mm down its bolt) and cap-1 ring clearing 50% too deep. Doing it needs a contact model for
+  // curved patches first.
   Marks& votes = sc.votes;
   votes.clear(m.vertices.size());
   sc.seeds.clear();
