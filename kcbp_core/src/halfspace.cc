@@ -128,17 +128,22 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     io.faces.push_back(std::move(face));
   }
   // A sliver's vertex can land on an edge between two true vertices: inside every plane, but no
-  // corner. Drop ring vertices where the ring does not turn, then the vertices no face uses.
-  for (auto& f : io.faces) {
-    std::vector<uint32_t> kept;
+  // corner. Drop the vertices where no ring turns, then the vertices no face uses. A vertex that
+  // is a corner of some face stays in every ring, also where it sits on an edge: dropped there
+  // alone, it left the neighbouring faces' edges unmatched (two near-parallel planes meeting a
+  // third at a shallow wedge: fandisk's k-CBP at k = 18, 20, 28, 40 failed and fell back to the
+  // equal-area normals, tau 0.61-0.78 against 0.97).
+  std::vector<char> corner(io.vertices.size(), 0);
+  for (const auto& f : io.faces) {
     const size_t m = f.vertices.size();
     for (size_t i = 0; i < m; ++i) {
       const glm::dvec3 prev = io.vertices[f.vertices[(i + m - 1) % m]], cur = io.vertices[f.vertices[i]], next = io.vertices[f.vertices[(i + 1) % m]];
       const glm::dvec3 a = cur - prev, b = next - cur;
-      if (glm::length(glm::cross(a, b)) > tolerance * (glm::length(a) + glm::length(b))) kept.push_back(f.vertices[i]);
+      if (glm::length(glm::cross(a, b)) > tolerance * (glm::length(a) + glm::length(b))) corner[f.vertices[i]] = 1;
     }
-    f.vertices = std::move(kept);
   }
+  for (auto& f : io.faces)
+    f.vertices.erase(std::remove_if(f.vertices.begin(), f.vertices.end(), [&](uint32_t v) { return !corner[v]; }), f.vertices.end());
   io.faces.erase(std::remove_if(io.faces.begin(), io.faces.end(), [](const PolytopeFace& f) { return f.vertices.size() < 3; }), io.faces.end());
   std::fill(has_face.begin(), has_face.end(), false);
   std::vector<uint32_t> remap(io.vertices.size(), kNoVertex);

@@ -119,6 +119,38 @@ TEST(Halfspace, DuplicateAndConcurrentPlanesAreHandled) {
   expect_well_formed(b.polytope);
 }
 
+// Planes of fandisk's k-CBP at k = 20 (9 digits): planes 5 and 6 are 7e-5 rad apart and meet plane
+// 10 in a shallow wedge, whose corner lies within rounding of plane 10's edge. Dropped from that
+// face's ring alone, it left three edges unmatched: "numerically degenerate", and the build fell
+// back to the equal-area normals (tau 0.61 instead of 0.97).
+TEST(Halfspace, CornerOnANeighboursEdgeStaysInBothRings) {
+  Polytope p = planes({{0.000000000, 0.000000000, 1.000000000},
+      {0.000000000, 0.639916779, -0.768444218},
+      {0.681752185, 0.142950218, -0.717481145},
+      {1.000000000, 0.000000000, 0.000000000},
+      {-0.535912271, 0.841550098, -0.067760394},
+      {-0.789808621, -0.611019319, 0.053457781},
+      {-0.789769808, -0.611074348, 0.053402172},
+      {0.660278234, -0.399232064, -0.636118239},
+      {-0.215321424, 0.975818639, -0.037612079},
+      {0.661561055, -0.403474385, -0.632096030},
+      {-1.000000000, 0.000000626, -0.000000010},
+      {-0.553141886, -0.829912275, 0.072661338},
+      {0.256251580, -0.957841853, 0.129900391},
+      {0.352384186, 0.414765704, -0.838924786},
+      {-0.195913870, 0.793375892, -0.576344037},
+      {-0.000004048, -0.173647361, -0.984807897},
+      {-0.105177587, -0.990603040, 0.087425930},
+      {0.312605045, -0.754617604, 0.576914515},
+      {-0.428811478, 0.844337998, -0.321269453},
+      {0.002285618, -0.174616062, -0.984633946}},
+                      {0.000000000, 11.786685296, 6.186021251, 4.827900000, 13.031359335, -8.972818695, -8.973472724, -1.938805022, 16.472831942, -2.004449021, 0.000009669, -11.458706037, -11.695928436, 9.504232308, 13.604462116, 0.000024425, -12.845741727, -8.762628931, 13.695445403, -0.006786713});
+  ASSERT_NO_THROW(intersect_halfspaces(p, glm::dvec3(2.694, 14.833, -1.298)));
+  expect_well_formed(p);
+  const auto oracle = enumerate_vertices(p.normals, p.offsets, 1e-9);
+  EXPECT_NEAR(p.volume, exact_hull(oracle).volume, 1e-9 * p.volume);
+}
+
 TEST(Halfspace, UnboundedOrBadInteriorIsAnError) {
   Polytope half = planes({{0, 0, 1}, {1, 0, 1}, {-1, 0, 1}, {0, 1, 1}, {0, -1, 1}}, {1, 1, 1, 1, 1});
   EXPECT_THROW(intersect_halfspaces(half, glm::dvec3(0.0)), InputError);  // open towards -z
