@@ -12,59 +12,15 @@
 #include "kcbp/hull.h"
 
 namespace kcbp {
+namespace {
 
-void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
-  const size_t k = io.normals.size();
-  if (k < 4 || io.offsets.size() != k)
-    throw InputError("half-space intersection: need at least 4 planes with one offset each, got " + std::to_string(k) +
-                     " normals and " + std::to_string(io.offsets.size()) + " offsets");
-  // Length scale of the problem, for the one tolerance below.
-  double scale = 0.0;
-  for (size_t i = 0; i < k; ++i) scale = std::max(scale, std::fabs(io.offsets[i] - glm::dot(io.normals[i], c)));
-  std::vector<glm::dvec3> dual(k);
-  for (size_t i = 0; i < k; ++i) {
-    const double s = io.offsets[i] - glm::dot(io.normals[i], c);
-    // s > 0 is the definition of "c strictly inside"; it also guards the division.
-    if (!(s > 1e-12 * scale))
-      throw InputError("half-space intersection: the interior point is not strictly inside plane " + std::to_string(i));
-    dual[i] = io.normals[i] / s;
-    if (!std::isfinite(dual[i].x) || !std::isfinite(dual[i].y) || !std::isfinite(dual[i].z))
-      throw InputError("half-space intersection: numerically degenerate (plane " + std::to_string(i) +
-                       " lies within rounding of the interior point: the set is too thin for doubles)");
-  }
-  ConvexHull hull;
-  try {
-    hull = exact_hull(dual, "dual points");
-  } catch (const InputError&) {
-    throw InputError("half-space intersection: the planes bound no volume (their normals do not surround the origin)");
-  }
-  // Every dual facet a.q = h with h > 0 gives the polytope vertex c + a / h; h <= 0 on a proper
-  // facet means the origin is outside the dual hull, i.e. the normals leave a direction unbounded.
-  // Rounded dual points make near-degenerate facets real: three planes through (nearly) one line
-  // give a sliver facet whose vertex is ill-conditioned. Such a vertex is kept only when it lies
-  // inside every plane (to the tolerance below); a sliver's garbage vertex never does.
-  const double tolerance = 1e-9 * scale;  // the one length tolerance, relative to the planes' distances from c
-  const size_t nt = hull.triangles.size();
-  std::vector<glm::dvec3> facet_vertex(nt);
-  std::vector<bool> valid(nt, false);
-  double dual_size = 0.0;
-  for (const auto& q : hull.points) dual_size = std::max(dual_size, glm::length(q));
-  for (size_t t = 0; t < nt; ++t) {
-    const auto& tri = hull.triangles[t];
-    const glm::dvec3 e1 = hull.points[tri[1]] - hull.points[tri[0]], e2 = hull.points[tri[2]] - hull.points[tri[0]];
-    const glm::dvec3 a = glm::cross(e1, e2);
-    const double h = glm::dot(a, hull.points[tri[0]]);
-    const double len = glm::length(a);
-    const double longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
-    const bool proper = len > 1e-6 * longest * longest;  // not a sliver: its plane is well defined
-    if (proper && !(h > 1e-12 * len * dual_size))
-      throw InputError("half-space intersection: the planes do not bound a finite polytope (unbounded direction)");
-    if (!(h > 0)) continue;
-    facet_vertex[t] = c + a / h;  // h > 0 guards the division
-    bool inside = true;
-    for (size_t i = 0; i < k && inside; ++i) inside = glm::dot(io.normals[i], facet_vertex[t]) <= io.offsets[i] + tolerance;
-    valid[t] = inside;
-  }
+constexpr uint32_t kNoVertex = 0xffffffffu;
+
+// The polytope from the dual hull's valid facets (facet_vertex: each facet's polytope vertex),
+// vertices closer than `merge` merged; false where it comes out open or flat.
+bool assemble_polytope(const ConvexHull& hull, const std::vector<glm::dvec3>& facet_vertex, const std::vector<bool>& valid,
+                       const glm::dvec3& c, double merge, Polytope& io) {
+  const size_t nt = hull.triangles.size(), k = io.normals.size();
   // Several planes through one vertex give several dual facets with the same vertex: merge
   // facets whose vertices agree.
   std::vector<uint32_t> parent(nt);
@@ -76,10 +32,9 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     if (valid[t]) order.push_back(static_cast<uint32_t>(t));
   std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return facet_vertex[x].x < facet_vertex[y].x; });
   for (size_t i = 0; i < order.size(); ++i)
-    for (size_t j = i + 1; j < order.size() && facet_vertex[order[j]].x - facet_vertex[order[i]].x <= tolerance; ++j)
-      if (glm::length(facet_vertex[order[i]] - facet_vertex[order[j]]) <= tolerance) parent[find(order[i])] = find(order[j]);
+    for (size_t j = i + 1; j < order.size() && facet_vertex[order[j]].x - facet_vertex[order[i]].x <= merge; ++j)
+      if (glm::length(facet_vertex[order[i]] - facet_vertex[order[j]]) <= merge) parent[find(order[i])] = find(order[j]);
   std::map<uint32_t, uint32_t> vertex_of_root;
-  constexpr uint32_t kNoVertex = 0xffffffffu;
   std::vector<uint32_t> facet_to_vertex(nt, kNoVertex);
   std::vector<glm::dvec3> sum;
   std::vector<int> count;
@@ -139,7 +94,7 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     for (size_t i = 0; i < m; ++i) {
       const glm::dvec3 prev = io.vertices[f.vertices[(i + m - 1) % m]], cur = io.vertices[f.vertices[i]], next = io.vertices[f.vertices[(i + 1) % m]];
       const glm::dvec3 a = cur - prev, b = next - cur;
-      if (glm::length(glm::cross(a, b)) > tolerance * (glm::length(a) + glm::length(b))) corner[f.vertices[i]] = 1;
+      if (glm::length(glm::cross(a, b)) > merge * (glm::length(a) + glm::length(b))) corner[f.vertices[i]] = 1;
     }
   }
   for (auto& f : io.faces)
@@ -180,9 +135,71 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
     for (size_t i = 0; i < f.vertices.size(); ++i) ++directed[{f.vertices[i], f.vertices[(i + 1) % f.vertices.size()]}];
   bool closed = io.faces.size() >= 4;
   for (const auto& [e, n] : directed) closed = closed && n == 1 && directed.count({e.second, e.first});
-  if (!closed || io.vertices.size() < 4 || !(io.volume > 0) || !std::isfinite(io.volume))
-    throw InputError("half-space intersection: numerically degenerate (" + std::to_string(io.vertices.size()) +
-                     " vertices; the planes' extents differ by more than double precision resolves)");
+  return closed && io.vertices.size() >= 4 && io.volume > 0 && std::isfinite(io.volume);
+}
+
+}  // namespace
+
+void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
+  const size_t k = io.normals.size();
+  if (k < 4 || io.offsets.size() != k)
+    throw InputError("half-space intersection: need at least 4 planes with one offset each, got " + std::to_string(k) +
+                     " normals and " + std::to_string(io.offsets.size()) + " offsets");
+  // Length scale of the problem, for the one tolerance below.
+  double scale = 0.0;
+  for (size_t i = 0; i < k; ++i) scale = std::max(scale, std::fabs(io.offsets[i] - glm::dot(io.normals[i], c)));
+  std::vector<glm::dvec3> dual(k);
+  for (size_t i = 0; i < k; ++i) {
+    const double s = io.offsets[i] - glm::dot(io.normals[i], c);
+    // s > 0 is the definition of "c strictly inside"; it also guards the division.
+    if (!(s > 1e-12 * scale))
+      throw InputError("half-space intersection: the interior point is not strictly inside plane " + std::to_string(i));
+    dual[i] = io.normals[i] / s;
+    if (!std::isfinite(dual[i].x) || !std::isfinite(dual[i].y) || !std::isfinite(dual[i].z))
+      throw InputError("half-space intersection: numerically degenerate (plane " + std::to_string(i) +
+                       " lies within rounding of the interior point: the set is too thin for doubles)");
+  }
+  ConvexHull hull;
+  try {
+    hull = exact_hull(dual, "dual points");
+  } catch (const InputError&) {
+    throw InputError("half-space intersection: the planes bound no volume (their normals do not surround the origin)");
+  }
+  // Every dual facet a.q = h with h > 0 gives the polytope vertex c + a / h; h <= 0 on a proper
+  // facet means the origin is outside the dual hull, i.e. the normals leave a direction unbounded.
+  // Rounded dual points make near-degenerate facets real: three planes through (nearly) one line
+  // give a sliver facet whose vertex is ill-conditioned. Such a vertex is kept only when it lies
+  // inside every plane (to the tolerance below); a sliver's garbage vertex never does.
+  const double tolerance = 1e-9 * scale;  // the one length tolerance, relative to the planes' distances from c
+  const size_t nt = hull.triangles.size();
+  std::vector<glm::dvec3> facet_vertex(nt);
+  std::vector<bool> valid(nt, false);
+  double dual_size = 0.0;
+  for (const auto& q : hull.points) dual_size = std::max(dual_size, glm::length(q));
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = hull.triangles[t];
+    const glm::dvec3 e1 = hull.points[tri[1]] - hull.points[tri[0]], e2 = hull.points[tri[2]] - hull.points[tri[0]];
+    const glm::dvec3 a = glm::cross(e1, e2);
+    const double h = glm::dot(a, hull.points[tri[0]]);
+    const double len = glm::length(a);
+    const double longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
+    const bool proper = len > 1e-6 * longest * longest;  // not a sliver: its plane is well defined
+    if (proper && !(h > 1e-12 * len * dual_size))
+      throw InputError("half-space intersection: the planes do not bound a finite polytope (unbounded direction)");
+    if (!(h > 0)) continue;
+    facet_vertex[t] = c + a / h;  // h > 0 guards the division
+    bool inside = true;
+    for (size_t i = 0; i < k && inside; ++i) inside = glm::dot(io.normals[i], facet_vertex[t]) <= io.offsets[i] + tolerance;
+    valid[t] = inside;
+  }
+  // A sliver face with two corners just beyond the merge distance apart can come out missing, its
+  // neighbours' edges unmatched (octagonal_pocket's k-CBP at k = 44: corners 2.2e-9 of the scale
+  // apart; the build fell back to the equal-area normals, tau 0.35 against 0.999). Retried with a
+  // coarser merge, each vertex still within 1e-7 of the scale of where its facets put it.
+  for (double merge : {tolerance, 10 * tolerance, 100 * tolerance})
+    if (assemble_polytope(hull, facet_vertex, valid, c, merge, io)) return;
+  throw InputError("half-space intersection: numerically degenerate (" + std::to_string(io.vertices.size()) +
+                   " vertices; the planes' extents differ by more than double precision resolves)");
 }
 
 std::vector<glm::dvec3> enumerate_vertices(const std::vector<glm::dvec3>& n, const std::vector<double>& d, double tolerance) {
