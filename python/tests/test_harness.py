@@ -82,8 +82,9 @@ def test_box_mesh_agrees_with_mujoco_primitives(plugin_loaded, name):
 
 # A convex mesh against a box goes to MuJoCo's convex path (plugin README, config `convex`). Against
 # MuJoCo's primitive box-box collider that path still differs beyond 1e-4 of the size on edge-edge
-# poses (box mesh vs box 50%, cylinder mesh vs box 57%): MuJoCo's two colliders disagree with each
-# other there, so these two stay strict xfails until kcbp answers them better than both.
+# poses (agreement over these 1000 poses: box mesh vs box 92.3%, cylinder mesh vs box 91.1%, in
+# `make demo`'s report): MuJoCo's two colliders disagree with each other there, so these two stay
+# strict xfails until kcbp answers them better than both.
 MUJOCO_BOX_COLLIDERS_DIFFER = pytest.mark.xfail(strict=True, reason="MuJoCo's convex path and its primitive box collider "
                                                                    "differ on edge-edge poses")
 
