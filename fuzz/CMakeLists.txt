@@ -1,7 +1,7 @@
 # Fuzz targets (issue: hardening). Always: a replay test per target that runs every committed
 # corpus input (seeds and past crashes) through the same entry point. With KCBP_FUZZ (clang):
 # the libFuzzer binaries themselves, run by scripts/fuzz.sh.
-set(KCBP_FUZZ_TARGETS mesh_file points collide)
+set(KCBP_FUZZ_TARGETS mesh_file points collide halfspace)
 if(TARGET kcbp_collision)
   list(APPEND KCBP_FUZZ_TARGETS config)
 endif()

@@ -16,10 +16,11 @@ namespace {
 
 constexpr uint32_t kNoVertex = 0xffffffffu;
 
-// The polytope from the dual hull's valid facets (facet_vertex: each facet's polytope vertex),
-// vertices closer than `merge` merged; false where it comes out open or flat.
-bool assemble_polytope(const ConvexHull& hull, const std::vector<glm::dvec3>& facet_vertex, const std::vector<bool>& valid,
-                       const glm::dvec3& c, double merge, Polytope& io) {
+// The polytope from the dual hull's valid facets (facet_vertex: each facet's polytope vertex;
+// plane_of: the plane of each of the hull's input points), vertices closer than `merge` merged;
+// false where it comes out open or flat.
+bool assemble_polytope(const ConvexHull& hull, const std::vector<uint32_t>& plane_of, const std::vector<glm::dvec3>& facet_vertex,
+                       const std::vector<bool>& valid, const glm::dvec3& c, double merge, Polytope& io) {
   const size_t nt = hull.triangles.size(), k = io.normals.size();
   // Several planes through one vertex give several dual facets with the same vertex: merge
   // facets whose vertices agree.
@@ -73,7 +74,7 @@ bool assemble_polytope(const ConvexHull& hull, const std::vector<glm::dvec3>& fa
     while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
     if (ring.size() < 3) continue;
     PolytopeFace face;
-    face.plane = hull.source[dv];
+    face.plane = plane_of[hull.source[dv]];
     face.vertices = ring;
     // Orient counter-clockwise seen from outside (Newell normal along the plane's normal).
     glm::dvec3 newell(0.0);
@@ -159,9 +160,32 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
       throw InputError("half-space intersection: numerically degenerate (plane " + std::to_string(i) +
                        " lies within rounding of the interior point: the set is too thin for doubles)");
   }
+  // Planes whose normals agree to 1e-10: only the tightest goes into the hull. Two such dual
+  // points are within rounding of each other and of the hull's facets through them, and their
+  // slivers broke the assembly (found by fuzz_halfspace: a plane and its copy turned by 1e-11).
+  // Dropping the looser one moves no vertex outside it by more than 1e-10 of its distance from c.
+  std::vector<uint32_t> plane_of;  // dual point of the hull's input -> plane
+  {
+    constexpr double kSameNormal = 1e-10;
+    std::vector<uint32_t> by_x(k);
+    std::iota(by_x.begin(), by_x.end(), 0u);
+    std::sort(by_x.begin(), by_x.end(), [&](uint32_t a, uint32_t b) { return io.normals[a].x < io.normals[b].x; });
+    std::vector<char> dropped(k, 0);
+    auto slack = [&](uint32_t i) { return io.offsets[i] - glm::dot(io.normals[i], c); };
+    for (size_t a = 0; a < k; ++a)
+      for (size_t b = a + 1; b < k && io.normals[by_x[b]].x - io.normals[by_x[a]].x <= kSameNormal; ++b) {
+        const uint32_t i = by_x[a], j = by_x[b];
+        if (dropped[i] || dropped[j] || glm::length(io.normals[i] - io.normals[j]) > kSameNormal) continue;
+        dropped[slack(i) <= slack(j) ? j : i] = 1;
+      }
+    for (uint32_t i = 0; i < k; ++i)
+      if (!dropped[i]) plane_of.push_back(i);
+  }
+  std::vector<glm::dvec3> hull_input;
+  for (uint32_t i : plane_of) hull_input.push_back(dual[i]);
   ConvexHull hull;
   try {
-    hull = exact_hull(dual, "dual points");
+    hull = exact_hull(hull_input, "dual points");
   } catch (const InputError&) {
     throw InputError("half-space intersection: the planes bound no volume (their normals do not surround the origin)");
   }
@@ -197,7 +221,7 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
   // apart; the build fell back to the equal-area normals, tau 0.35 against 0.999). Retried with a
   // coarser merge, each vertex still within 1e-7 of the scale of where its facets put it.
   for (double merge : {tolerance, 10 * tolerance, 100 * tolerance})
-    if (assemble_polytope(hull, facet_vertex, valid, c, merge, io)) return;
+    if (assemble_polytope(hull, plane_of, facet_vertex, valid, c, merge, io)) return;
   throw InputError("half-space intersection: numerically degenerate (" + std::to_string(io.vertices.size()) +
                    " vertices; the planes' extents differ by more than double precision resolves)");
 }
