@@ -1,11 +1,10 @@
 // libFuzzer: half-space intersection on plane sets that surround the origin, with near-parallel,
 // duplicated and concurrent planes made from the bytes (the shapes that broke the dual mapping:
 // two planes 7e-5 rad apart meeting a third in a shallow wedge, a sliver face with corners 2e-9
-// of the scale apart, a plane and its copy turned by 1e-11). The origin is strictly inside every
-// plane and the equal-area normals always bound, so the intersection must succeed, except where
-// two planes are 5e-11 to 1e-5 rad apart (kcbp's known limit there: "numerically degenerate"):
-// vertices inside every plane, and the volume of the hull of all triple-plane vertices (the
-// O(k^4) oracle).
+// of the scale apart, a plane and its copy turned by 1e-11, copies turned by 1e-9 to 1e-6 that
+// left the dual's facet vertices too ill-conditioned to assemble). The origin is strictly inside
+// every plane and the equal-area normals always bound, so the intersection must succeed: vertices
+// inside every plane, and the volume of the hull of all triple-plane vertices (the O(k^4) oracle).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -44,13 +43,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Extra planes, each a copy of an earlier one turned by 1e-13 to 0.1 rad (or not at all) about a
   // byte-chosen axis, with its offset nudged by as little: near-parallel pairs and wedges.
   const int extra = in.next() % 9;
-  bool fragile = false;  // two planes between 5e-11 and 1e-5 rad apart
   for (int e = 0; e < extra && p.normals.size() < 32; ++e) {
     const size_t from = in.next() % p.normals.size();
     const int exponent = in.next() % 13;  // 0: an exact duplicate; else |angle| in [10^-(exponent+1), 10^-exponent]
     const uint8_t u = in.next();
     const double angle = exponent == 0 ? 0.0 : std::pow(10.0, -exponent - (u & 0x7f) / 127.0) * (u & 0x80 ? -1 : 1);
-    fragile = fragile || (std::fabs(angle) > 0.5e-10 && std::fabs(angle) < 1e-5);
     glm::dvec3 axis(in.unit() - 0.5, in.unit() - 0.5, in.unit() - 0.5);
     if (!(glm::length(axis) > 1e-3)) axis = glm::dvec3(0, 0, 1);
     axis = glm::normalize(axis);
@@ -64,7 +61,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     kcbp::intersect_halfspaces(p, glm::dvec3(0.0));
   } catch (const kcbp::InputError&) {
-    if (fragile) return 0;
     __builtin_trap();  // bounded, the origin inside by 0.5: no reason to fail
   }
   double scale = 0;
@@ -73,6 +69,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (size_t i = 0; i < normals.size(); ++i)
       if (glm::dot(normals[i], v) > offsets[i] + 1e-6 * scale) __builtin_trap();  // a vertex outside a plane
   const double oracle = kcbp::exact_hull(kcbp::enumerate_vertices(normals, offsets, 1e-9 * scale)).volume;
-  if (!(std::fabs(p.volume - oracle) <= 1e-6 * oracle)) __builtin_trap();
+  // Within 1e-5: a retried assembly merges vertices up to 1e-7 of the scale apart, which moves
+  // the volume by a few times that over the polytope's aspect (found: 1.1e-6 with two planes 1e-8
+  // rad apart on a box-like set).
+  if (!(std::fabs(p.volume - oracle) <= 1e-5 * oracle)) __builtin_trap();
   return 0;
 }

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "kcbp/clip_polytope.h"
 #include "kcbp/error.h"
 #include "kcbp/hull.h"
 
@@ -16,12 +17,35 @@ namespace {
 
 constexpr uint32_t kNoVertex = 0xffffffffu;
 
+// From the faces: the redundant planes (those without one), each vertex's neighbours along the
+// faces' edges, and the volume (faces fanned from c).
+void finish_from_faces(const glm::dvec3& c, Polytope& io) {
+  std::vector<bool> has_face(io.normals.size(), false);
+  std::vector<std::set<uint32_t>> adjacent(io.vertices.size());
+  io.volume = 0.0;
+  for (const auto& f : io.faces) {
+    has_face[f.plane] = true;
+    for (size_t i = 0; i < f.vertices.size(); ++i) {
+      const uint32_t a = f.vertices[i], b = f.vertices[(i + 1) % f.vertices.size()];
+      adjacent[a].insert(b), adjacent[b].insert(a);
+    }
+    for (size_t i = 1; i + 1 < f.vertices.size(); ++i)
+      io.volume += glm::dot(io.vertices[f.vertices[0]] - c,
+                            glm::cross(io.vertices[f.vertices[i]] - c, io.vertices[f.vertices[i + 1]] - c)) / 6.0;
+  }
+  io.redundant_planes.clear();
+  for (size_t i = 0; i < has_face.size(); ++i)
+    if (!has_face[i]) io.redundant_planes.push_back(static_cast<uint32_t>(i));
+  io.neighbors.assign(io.vertices.size(), {});
+  for (size_t v = 0; v < adjacent.size(); ++v) io.neighbors[v].assign(adjacent[v].begin(), adjacent[v].end());
+}
+
 // The polytope from the dual hull's valid facets (facet_vertex: each facet's polytope vertex;
 // plane_of: the plane of each of the hull's input points), vertices closer than `merge` merged;
 // false where it comes out open or flat.
 bool assemble_polytope(const ConvexHull& hull, const std::vector<uint32_t>& plane_of, const std::vector<glm::dvec3>& facet_vertex,
                        const std::vector<bool>& valid, const glm::dvec3& c, double merge, Polytope& io) {
-  const size_t nt = hull.triangles.size(), k = io.normals.size();
+  const size_t nt = hull.triangles.size();
   // Several planes through one vertex give several dual facets with the same vertex: merge
   // facets whose vertices agree.
   std::vector<uint32_t> parent(nt);
@@ -55,7 +79,6 @@ bool assemble_polytope(const ConvexHull& hull, const std::vector<uint32_t>& plan
   for (size_t t = 0; t < nt; ++t)
     for (int e = 0; e < 3; ++e) next_facet[hull.triangles[t][e]][hull.triangles[t][(e + 1) % 3]] = static_cast<uint32_t>(t);
   io.faces.clear();
-  std::vector<bool> has_face(k, false);
   for (size_t dv = 0; dv < hull.points.size(); ++dv) {
     const auto& around = next_facet[dv];
     if (around.empty()) continue;
@@ -80,7 +103,6 @@ bool assemble_polytope(const ConvexHull& hull, const std::vector<uint32_t>& plan
     glm::dvec3 newell(0.0);
     for (size_t i = 0; i < ring.size(); ++i) newell += glm::cross(io.vertices[ring[i]], io.vertices[ring[(i + 1) % ring.size()]]);
     if (glm::dot(newell, io.normals[face.plane]) < 0) std::reverse(face.vertices.begin(), face.vertices.end());
-    has_face[face.plane] = true;
     io.faces.push_back(std::move(face));
   }
   // A sliver's vertex can land on an edge between two true vertices: inside every plane, but no
@@ -101,33 +123,15 @@ bool assemble_polytope(const ConvexHull& hull, const std::vector<uint32_t>& plan
   for (auto& f : io.faces)
     f.vertices.erase(std::remove_if(f.vertices.begin(), f.vertices.end(), [&](uint32_t v) { return !corner[v]; }), f.vertices.end());
   io.faces.erase(std::remove_if(io.faces.begin(), io.faces.end(), [](const PolytopeFace& f) { return f.vertices.size() < 3; }), io.faces.end());
-  std::fill(has_face.begin(), has_face.end(), false);
   std::vector<uint32_t> remap(io.vertices.size(), kNoVertex);
   std::vector<glm::dvec3> used;
-  for (auto& f : io.faces) {
-    has_face[f.plane] = true;
+  for (auto& f : io.faces)
     for (auto& v : f.vertices) {
       if (remap[v] == kNoVertex) remap[v] = static_cast<uint32_t>(used.size()), used.push_back(io.vertices[v]);
       v = remap[v];
     }
-  }
   io.vertices = std::move(used);
-  io.redundant_planes.clear();
-  for (size_t i = 0; i < k; ++i)
-    if (!has_face[i]) io.redundant_planes.push_back(static_cast<uint32_t>(i));
-  std::vector<std::set<uint32_t>> adjacent(io.vertices.size());
-  io.volume = 0.0;
-  for (const auto& f : io.faces) {
-    for (size_t i = 0; i < f.vertices.size(); ++i) {
-      const uint32_t a = f.vertices[i], b = f.vertices[(i + 1) % f.vertices.size()];
-      adjacent[a].insert(b), adjacent[b].insert(a);
-    }
-    for (size_t i = 1; i + 1 < f.vertices.size(); ++i)
-      io.volume += glm::dot(io.vertices[f.vertices[0]] - c,
-                            glm::cross(io.vertices[f.vertices[i]] - c, io.vertices[f.vertices[i + 1]] - c)) / 6.0;
-  }
-  io.neighbors.assign(io.vertices.size(), {});
-  for (size_t v = 0; v < adjacent.size(); ++v) io.neighbors[v].assign(adjacent[v].begin(), adjacent[v].end());
+  finish_from_faces(c, io);
   // Planes whose distances from c span more than double precision resolves can leave no vertex
   // that passes the tolerance: say so rather than hand back an empty or flat polytope.
   // A closed polytope: at least 4 faces, and every edge used once in each direction.
@@ -137,6 +141,49 @@ bool assemble_polytope(const ConvexHull& hull, const std::vector<uint32_t>& plan
   bool closed = io.faces.size() >= 4;
   for (const auto& [e, n] : directed) closed = closed && n == 1 && directed.count({e.second, e.first});
   return closed && io.vertices.size() >= 4 && io.volume > 0 && std::isfinite(io.volume);
+}
+
+// The polytope as a box of half-size `half` around c clipped by every plane (clip_polytope.h),
+// with faces from the exact hull of the clipped vertices, each given the plane it lies on; false
+// where the box was too small (a vertex left on it) or a face lies on no plane.
+bool clipped_polytope(const glm::dvec3& c, double half, double tolerance, Polytope& io) {
+  const size_t k = io.normals.size();
+  std::vector<glm::dvec3> vertices;
+  clip_box_by_planes(c - glm::dvec3(half), c + glm::dvec3(half), io.normals.data(), io.offsets.data(), static_cast<int>(k), 0.0,
+                     vertices);
+  for (const auto& v : vertices) {
+    const glm::dvec3 d = glm::abs(v - c);
+    if (std::max({d.x, d.y, d.z}) > 0.99 * half) return false;  // on the box, not on the planes
+  }
+  ConvexHull hull;
+  try {
+    hull = exact_hull(vertices, "clipped vertices");
+  } catch (const InputError&) {
+    return false;
+  }
+  io.vertices = hull.points;
+  io.faces.clear();
+  // A face of two planes closer than the hull's own coplanarity test (1.4e-6 rad) is one merged
+  // face, its vertices on either plane: they fit the chosen one to that angle times the size.
+  const double fit_tolerance = std::max(1e3 * tolerance, 1e-5 * half);
+  for (const HullFace& f : hull.merged_faces()) {
+    // The plane the face lies on: of the planes facing its way, the one its vertices fit best; a
+    // face of rounding's size between near-equal vertices (its normal arbitrary) takes the plane
+    // that fits best whichever way it faces.
+    int best = -1;
+    double best_fit = INFINITY;
+    for (double facing : {0.9, -2.0})
+      for (size_t i = 0; i < k && best_fit > fit_tolerance; ++i) {
+        if (glm::dot(io.normals[i], f.normal) < facing) continue;
+        double fit = 0;
+        for (uint32_t v : f.vertices) fit = std::max(fit, std::fabs(glm::dot(io.normals[i], io.vertices[v]) - io.offsets[i]));
+        if (fit < best_fit) best_fit = fit, best = static_cast<int>(i);
+      }
+    if (best < 0 || best_fit > fit_tolerance) return false;
+    io.faces.push_back(PolytopeFace{f.vertices, static_cast<uint32_t>(best)});
+  }
+  finish_from_faces(c, io);
+  return io.volume > 0 && std::isfinite(io.volume);
 }
 
 }  // namespace
@@ -222,6 +269,12 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
   // coarser merge, each vertex still within 1e-7 of the scale of where its facets put it.
   for (double merge : {tolerance, 10 * tolerance, 100 * tolerance})
     if (assemble_polytope(hull, plane_of, facet_vertex, valid, c, merge, io)) return;
+  // Planes 1e-10 to 1e-5 rad apart can still leave the dual's facet vertices too ill-conditioned
+  // to assemble (fuzz_halfspace): then a box around the valid vertices, clipped plane by plane.
+  double reach = scale;
+  for (size_t t = 0; t < nt; ++t)
+    if (valid[t]) reach = std::max(reach, glm::length(facet_vertex[t] - c));
+  if (clipped_polytope(c, 4 * reach, tolerance, io)) return;
   throw InputError("half-space intersection: numerically degenerate (" + std::to_string(io.vertices.size()) +
                    " vertices; the planes' extents differ by more than double precision resolves)");
 }
