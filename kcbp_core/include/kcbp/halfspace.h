@@ -2,7 +2,10 @@
 // origin moved to a strictly interior point c, the plane n . x = d maps to the dual point
 // n / (d - n . c); the hull of the dual points is the polar of the polytope, its facets are the
 // polytope's vertices and its vertices the planes that form faces. Planes whose dual point is not
-// a hull vertex do not touch the polytope in a face and are reported as redundant.
+// a hull vertex do not touch the polytope in a face and are reported as redundant. Planes whose
+// normals agree to 1e-10 count once (the tightest); where the dual's facet vertices are too
+// ill-conditioned to assemble (planes 1e-10 to 1e-5 rad apart), a box clipped plane by plane
+// gives the polytope instead, its faces from the exact hull of the clipped vertices.
 #pragma once
 #include <vector>
 
