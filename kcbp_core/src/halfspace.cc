@@ -186,6 +186,31 @@ bool clipped_polytope(const glm::dvec3& c, double half, double tolerance, Polyto
   return io.volume > 0 && std::isfinite(io.volume);
 }
 
+// The planes that go into the dual hull: where normals agree to 1e-10 only the tightest. Two
+// such dual points are within rounding of each other and of the hull's facets through them, and
+// their slivers broke the assembly (found by fuzz_halfspace: a plane and its copy turned by
+// 1e-11). Dropping the looser one moves no vertex outside it by more than 1e-10 of its distance
+// from c.
+std::vector<uint32_t> distinct_planes(const Polytope& io, const glm::dvec3& c) {
+  constexpr double kSameNormal = 1e-10;
+  const size_t k = io.normals.size();
+  std::vector<uint32_t> by_x(k);
+  std::iota(by_x.begin(), by_x.end(), 0u);
+  std::sort(by_x.begin(), by_x.end(), [&](uint32_t a, uint32_t b) { return io.normals[a].x < io.normals[b].x; });
+  std::vector<char> dropped(k, 0);
+  auto slack = [&](uint32_t i) { return io.offsets[i] - glm::dot(io.normals[i], c); };
+  for (size_t a = 0; a < k; ++a)
+    for (size_t b = a + 1; b < k && io.normals[by_x[b]].x - io.normals[by_x[a]].x <= kSameNormal; ++b) {
+      const uint32_t i = by_x[a], j = by_x[b];
+      if (dropped[i] || dropped[j] || glm::length(io.normals[i] - io.normals[j]) > kSameNormal) continue;
+      dropped[slack(i) <= slack(j) ? j : i] = 1;
+    }
+  std::vector<uint32_t> kept;
+  for (uint32_t i = 0; i < k; ++i)
+    if (!dropped[i]) kept.push_back(i);
+  return kept;
+}
+
 }  // namespace
 
 void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
@@ -207,27 +232,7 @@ void intersect_halfspaces(Polytope& io, const glm::dvec3& c) {
       throw InputError("half-space intersection: numerically degenerate (plane " + std::to_string(i) +
                        " lies within rounding of the interior point: the set is too thin for doubles)");
   }
-  // Planes whose normals agree to 1e-10: only the tightest goes into the hull. Two such dual
-  // points are within rounding of each other and of the hull's facets through them, and their
-  // slivers broke the assembly (found by fuzz_halfspace: a plane and its copy turned by 1e-11).
-  // Dropping the looser one moves no vertex outside it by more than 1e-10 of its distance from c.
-  std::vector<uint32_t> plane_of;  // dual point of the hull's input -> plane
-  {
-    constexpr double kSameNormal = 1e-10;
-    std::vector<uint32_t> by_x(k);
-    std::iota(by_x.begin(), by_x.end(), 0u);
-    std::sort(by_x.begin(), by_x.end(), [&](uint32_t a, uint32_t b) { return io.normals[a].x < io.normals[b].x; });
-    std::vector<char> dropped(k, 0);
-    auto slack = [&](uint32_t i) { return io.offsets[i] - glm::dot(io.normals[i], c); };
-    for (size_t a = 0; a < k; ++a)
-      for (size_t b = a + 1; b < k && io.normals[by_x[b]].x - io.normals[by_x[a]].x <= kSameNormal; ++b) {
-        const uint32_t i = by_x[a], j = by_x[b];
-        if (dropped[i] || dropped[j] || glm::length(io.normals[i] - io.normals[j]) > kSameNormal) continue;
-        dropped[slack(i) <= slack(j) ? j : i] = 1;
-      }
-    for (uint32_t i = 0; i < k; ++i)
-      if (!dropped[i]) plane_of.push_back(i);
-  }
+  const std::vector<uint32_t> plane_of = distinct_planes(io, c);  // dual point of the hull's input -> plane
   std::vector<glm::dvec3> hull_input;
   for (uint32_t i : plane_of) hull_input.push_back(dual[i]);
   ConvexHull hull;
