@@ -172,13 +172,15 @@ bool clipped_polytope(const glm::dvec3& c, double half, double tolerance, Polyto
     // that fits best whichever way it faces.
     int best = -1;
     double best_fit = INFINITY;
-    for (double facing : {0.9, -2.0})
-      for (size_t i = 0; i < k && best_fit > fit_tolerance; ++i) {
+    for (double facing : {0.9, -2.0}) {
+      if (best_fit <= fit_tolerance) break;  // a plane facing its way fits
+      for (size_t i = 0; i < k; ++i) {
         if (glm::dot(io.normals[i], f.normal) < facing) continue;
         double fit = 0;
         for (uint32_t v : f.vertices) fit = std::max(fit, std::fabs(glm::dot(io.normals[i], io.vertices[v]) - io.offsets[i]));
         if (fit < best_fit) best_fit = fit, best = static_cast<int>(i);
       }
+    }
     if (best < 0 || best_fit > fit_tolerance) return false;
     io.faces.push_back(PolytopeFace{f.vertices, static_cast<uint32_t>(best)});
   }
