@@ -149,8 +149,20 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else
+    else {
+      const size_t before = chosen.size();
       for (const Scene& s : scenes) if (!std::strcmp(s.file, argv[i])) chosen.push_back(s);
+      if (chosen.size() == before) {  // a typo would otherwise run all eight scenes
+        std::fprintf(stderr, "kcbp_bench_scenes: unknown argument '%s'\nusage: kcbp_bench_scenes [--steps N] [--quick] [scene.xml ...]\nscenes:", argv[i]);
+        for (const Scene& s : scenes) std::fprintf(stderr, " %s", s.file);
+        std::fprintf(stderr, "\n");
+        return std::strcmp(argv[i], "--help") && std::strcmp(argv[i], "-h") ? 2 : 0;
+      }
+    }
+  }
+  if (steps < 1) {
+    std::fprintf(stderr, "kcbp_bench_scenes: --steps must be a positive integer\n");
+    return 2;
   }
   if (!chosen.empty()) scenes = chosen;
   if (quick) steps = std::max(20, steps / 10);

@@ -177,8 +177,17 @@ double spread_of(const TriMesh& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Anything that looks like a flag is a mistake here (an OUT_DIR called "--help" was created once).
+  if (argc > 3 || (argc > 1 && argv[1][0] == '-')) {
+    std::fprintf(stderr, "usage: kcbp_bench_collide [OUT_DIR] [POSES]   (defaults: out/bench_collide 1000)\n");
+    return argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") ? 0 : 2;
+  }
   const std::string out_dir = argc > 1 ? argv[1] : "out/bench_collide";
   const int n_poses = argc > 2 ? std::atoi(argv[2]) : 1000;
+  if (n_poses < 1) {
+    std::fprintf(stderr, "kcbp_bench_collide: POSES must be a positive integer, got '%s'\n", argv[2]);
+    return 2;
+  }
   std::filesystem::create_directories(out_dir);
   std::vector<Case> cases;
   cases.push_back({"icosphere_torus", test::icosphere(4, 0.5), test::torus(1.0, 0.3, 50, 50)});
