@@ -49,7 +49,7 @@ target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
 
 set(KCBP_CORE_TESTS approx_hull build convexity halfspace mesh_io normals sphere_partition support_search)
 # collision core
-list(APPEND KCBP_CORE_TESTS collide_pairs collide_contacts candidate_cache)
+list(APPEND KCBP_CORE_TESTS collide_pairs collide_contacts candidate_cache ray_cast)
 if(KCBP_BUILD_TESTS)
   foreach(t ${KCBP_CORE_TESTS})
     kcbp_test(test_${t} tests/test_${t}.cc LIBS kcbp_core)

@@ -226,12 +226,14 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
 
   // Flatten in depth-first pre-order: children have larger indices than their parent.
   std::vector<std::pair<const TmpNode*, uint32_t>> todo{{root, kInvalidNode}};
+  b.leaf_of_triangle.assign(b.triangles.size(), kInvalidNode);
   std::vector<int> depth_of;
   while (!todo.empty()) {
     auto [tn, parent] = todo.back();
     todo.pop_back();
     const uint32_t id = static_cast<uint32_t>(b.nodes.size());
     b.nodes.emplace_back();
+    b.parent.push_back(parent);
     const int d = parent == kInvalidNode ? 1 : depth_of[parent] + 1;
     depth_of.push_back(d);
     b.stats.depth = std::max(b.stats.depth, d);
@@ -244,6 +246,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
       n.first = static_cast<uint32_t>(b.leaf_triangles.size());
       n.count = tn->count;
       b.leaf_triangles.insert(b.leaf_triangles.end(), tn->prims, tn->prims + tn->count);
+      for (uint32_t j = 0; j < tn->count; ++j) b.leaf_of_triangle[tn->prims[j]] = id;
       ++b.stats.leaves;
     } else {
       // Right pushed first so that the left child is visited (numbered) first.
@@ -337,7 +340,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
 
   b.stats.nodes = static_cast<int>(nn);
   b.stats.bytes_per_node = static_cast<double>(nn * sizeof(BvhNode) + b.offsets.size() * sizeof(float) +
-                                               b.node_vertices.size() * sizeof(glm::vec3)) /
+                                               b.node_vertices.size() * sizeof(glm::vec3) + b.parent.size() * sizeof(uint32_t)) /
                            static_cast<double>(nn);  // nn >= 1: a mesh has a triangle, so a root
   b.stats.mean_node_vertices = static_cast<double>(b.node_vertices.size()) / static_cast<double>(nn);
   b.stats.build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -43,8 +43,10 @@ struct NearPair {
 };
 
 // First hit of the ray o + t d (mesh frame, d unit), 0 <= t <= t_max, with the mesh's surface; negative
-// when none. out_triangle gets the triangle hit.
-double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, double t_max, int32_t* out_triangle = nullptr);
+// when none. out_triangle gets the triangle hit. near_triangle, a triangle of m near where the hit
+// is expected (or -1): the search starts at its leaf, for the same answer sooner.
+double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, double t_max, int32_t* out_triangle = nullptr,
+                int32_t near_triangle = -1);
 
 // Contact candidates (A frame) from the intersecting pairs of a mesh-mesh query.
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,

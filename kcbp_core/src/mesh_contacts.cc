@@ -53,10 +53,18 @@ struct Marks {
   }
 };
 
+// A vertex of one mesh inside the other: its (welded) index, its A-frame position, and a triangle
+// of the other mesh cut next to it (where its flood started), from whose leaf its ray cast starts.
+struct InsideVertex {
+  uint32_t v;
+  glm::dvec3 pos;
+  uint32_t near;
+};
+
 struct PickScratch {
   std::vector<uint32_t> order, kept;
   std::vector<double> x, y, z, d2;
-  std::vector<std::pair<uint32_t, glm::dvec3>> out;
+  std::vector<InsideVertex> out;
 };
 
 struct Scratch {
@@ -65,9 +73,10 @@ struct Scratch {
   Marks seen, votes;   // per patch and side: flood membership; a seed's "inside on every cut" vote
   Marks tri_a, tri_b;  // per triangle: the first pair that cuts it (patch building)
   std::vector<uint32_t> parent, seeds, queue, radix;
+  std::vector<uint32_t> near_of;  // per vertex: the other mesh's triangle whose cut made it a seed
   std::vector<int> id_of;
   std::vector<std::vector<uint32_t>> patches;  // kept with their capacity; the first `num_patches` are in use
-  std::vector<std::pair<uint32_t, glm::dvec3>> in_b, in_a;
+  std::vector<InsideVertex> in_b, in_a;
   std::vector<glm::dvec3> lens;
   std::vector<double> key;
   PairGeometry geometry;
@@ -96,7 +105,7 @@ void mark_cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs
 // Vertices (welded, with A-frame positions) of `m` inside the other mesh near this patch.
 void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const MeshBvh& other,
                      const std::vector<IntersectPair>& pairs, const std::vector<uint32_t>& patch,
-                     const Marks& cut, Scratch& sc, std::vector<std::pair<uint32_t, glm::dvec3>>& out) {
+                     const Marks& cut, Scratch& sc, std::vector<InsideVertex>& out) {
   const std::vector<glm::dvec3>& normal_b = sc.geometry.normal_b;
   auto pos = [&](uint32_t v) { return b_side ? f.apply(m.vertices[v]) : m.vertices[v]; };
   // Votes of each seed: inside when on the inner side of every cut through its triangles. Exact
@@ -117,6 +126,7 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   // curved patches first.
   Marks& votes = sc.votes;
   votes.clear(m.vertices.size());
+  if (sc.near_of.size() < m.vertices.size()) sc.near_of.resize(m.vertices.size());  // written with each seed before read
   sc.seeds.clear();
   const glm::dmat3 rt = glm::transpose(f.rotation);
   for (uint32_t pi : patch) {
@@ -128,7 +138,7 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
     for (uint32_t x : m.triangles[b_side ? p.tb : p.ta]) {
       const uint32_t w = m.weld[x];
       const uint32_t in = glm::dot(n_other, m.vertices[w] - on_plane) < 0 ? 1 : 0;
-      if (votes.insert(w)) votes.value[w] = in, sc.seeds.push_back(w);
+      if (votes.insert(w)) votes.value[w] = in, sc.seeds.push_back(w), sc.near_of[w] = b_side ? p.ta : p.tb;
       else votes.value[w] &= in;
     }
   }
@@ -140,22 +150,23 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   std::vector<uint32_t>& queue = sc.queue;
   queue.clear();
   for (uint32_t w : sc.seeds)
-    if (votes.value[w]) queue.push_back(w), seen.insert(w);
+    if (votes.value[w]) queue.push_back(w), seen.insert(w), seen.value[w] = sc.near_of[w];
   for (size_t qi = 0; qi < queue.size() && queue.size() < kMaxFlood; ++qi) {
     const uint32_t v = queue[qi];
     for (uint32_t e = m.adj_begin[v]; e < m.adj_begin[v + 1]; ++e) {
       const uint32_t w = m.adj[e];
       if (seen.has(w) || cut.has(w)) continue;  // cut vertices: seeds decide
       seen.insert(w);
+      seen.value[w] = seen.value[v];  // the cut triangle its flood came from
       queue.push_back(w);
     }
   }
-  for (uint32_t v : queue) out.push_back({v, pos(v)});
+  for (uint32_t v : queue) out.push_back({v, pos(v), seen.value[v]});
 }
 
 // Picks at most kRaysPerSide of the inside vertices: the deepest by the cheap estimate `key`
 // (larger is deeper), then the farthest from those picked.
-void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<double>& key, PickScratch& s) {
+void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScratch& s) {
   if (in.size() <= kRaysPerSide) return;
   const uint32_t n = static_cast<uint32_t>(in.size());
   std::vector<uint32_t>& order = s.order;
@@ -174,7 +185,7 @@ void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<do
   // 12% of nut_bolt's step with pairs of glm vectors and the search inside the update).
   s.x.resize(n), s.y.resize(n), s.z.resize(n), s.d2.resize(n);
   double *x = s.x.data(), *y = s.y.data(), *z = s.z.data(), *d2 = s.d2.data();
-  for (uint32_t i = 0; i < n; ++i) x[i] = in[i].second.x, y[i] = in[i].second.y, z[i] = in[i].second.z;
+  for (uint32_t i = 0; i < n; ++i) x[i] = in[i].pos.x, y[i] = in[i].pos.y, z[i] = in[i].pos.z;
   double kx[kDeepest], ky[kDeepest], kz[kDeepest];
   for (size_t c = 0; c < kDeepest; ++c) kx[c] = x[kept[c]], ky[c] = y[kept[c]], kz[c] = z[kept[c]];
   // The distance loops carry no index so that they vectorise; the farthest is found after each.
@@ -203,7 +214,7 @@ void pick(std::vector<std::pair<uint32_t, glm::dvec3>>& in, const std::vector<do
     }
     best = farthest();
   }
-  std::vector<std::pair<uint32_t, glm::dvec3>>& out = s.out;
+  std::vector<InsideVertex>& out = s.out;
   out.clear();
   for (uint32_t k : kept) out.push_back(in[k]);
   in.swap(out);
@@ -254,7 +265,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
   mark_cut_vertices(b, pairs, true, sc.cut_b);
   const double scale = std::max(a.length_scale, b.length_scale);
   const glm::dmat3 rt = glm::transpose(f.rotation);
-  std::vector<std::pair<uint32_t, glm::dvec3>>&in_b = sc.in_b, &in_a = sc.in_a;
+  std::vector<InsideVertex>&in_b = sc.in_b, &in_a = sc.in_a;
   std::vector<glm::dvec3>& lens = sc.lens;
   std::vector<double>& key = sc.key;
 
@@ -284,8 +295,8 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       const size_t stride = std::max<size_t>(1, total / kMaxLensPoints);
       for (size_t i = 0; i < total; i += stride) {
         if (i < 2 * patch.size()) lens.push_back(i % 2 == 0 ? pairs[patch[i / 2]].p : pairs[patch[i / 2]].q);
-        else if (i < 2 * patch.size() + in_b.size()) lens.push_back(in_b[i - 2 * patch.size()].second);
-        else lens.push_back(in_a[i - 2 * patch.size() - in_b.size()].second);
+        else if (i < 2 * patch.size() + in_b.size()) lens.push_back(in_b[i - 2 * patch.size()].pos);
+        else lens.push_back(in_a[i - 2 * patch.size() - in_b.size()].pos);
       }
     }
     double thickness = 0.0;
@@ -297,18 +308,18 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
 
     size_t produced = 0;
     key.clear();
-    for (const auto& v : in_b) key.push_back(cmax - glm::dot(n, v.second));
+    for (const auto& v : in_b) key.push_back(cmax - glm::dot(n, v.pos));
     pick(in_b, key, sc.picking);
     key.clear();
-    for (const auto& v : in_a) key.push_back(glm::dot(n, v.second) - cmin);
+    for (const auto& v : in_a) key.push_back(glm::dot(n, v.pos) - cmin);
     pick(in_a, key, sc.picking);
     const glm::dvec3 exit_b = rt * -n;
     for (const auto& v : in_b) {  // B's vertex inside A: exit A along +n
       int32_t hit = -1;
-      const double t = ray_cast(a, v.second, n, reach + std::max(0.0, cmax - glm::dot(n, v.second)), &hit);
+      const double t = ray_cast(a, v.pos, n, reach + std::max(0.0, cmax - glm::dot(n, v.pos)), &hit, static_cast<int32_t>(v.near));
       if (t < 0) continue;
       ContactCandidate c;
-      c.contact.pos = v.second + n * (0.5 * t);
+      c.contact.pos = v.pos + n * (0.5 * t);
       c.contact.normal = n;
       c.contact.dist = -t;
       c.contact.tri_a = hit;
@@ -317,10 +328,11 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     }
     for (const auto& v : in_a) {  // A's vertex inside B: exit B along -n, cast in B's frame
       int32_t hit = -1;
-      const double t = ray_cast(b, f.apply_inverse(v.second), exit_b, reach + std::max(0.0, glm::dot(n, v.second) - cmin), &hit);
+      const double t = ray_cast(b, f.apply_inverse(v.pos), exit_b, reach + std::max(0.0, glm::dot(n, v.pos) - cmin), &hit,
+                                static_cast<int32_t>(v.near));
       if (t < 0) continue;
       ContactCandidate c;
-      c.contact.pos = v.second - n * (0.5 * t);
+      c.contact.pos = v.pos - n * (0.5 * t);
       c.contact.normal = n;
       c.contact.dist = -t;
       c.contact.tri_b = hit;
@@ -332,7 +344,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       // vertices whose rays all missed, an open mesh, the picked ones stand for all of them.)
       double lo = cmin, hi = cmax;
       for (const auto* side : {&in_b, &in_a})
-        for (const auto& v : *side) lo = std::min(lo, glm::dot(n, v.second)), hi = std::max(hi, glm::dot(n, v.second));
+        for (const auto& v : *side) lo = std::min(lo, glm::dot(n, v.pos)), hi = std::max(hi, glm::dot(n, v.pos));
       for (uint32_t pi : patch) {
         ContactCandidate c;
         const glm::dvec3 mid = (pairs[pi].p + pairs[pi].q) * 0.5;

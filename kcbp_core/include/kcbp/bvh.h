@@ -55,6 +55,8 @@ class MeshBvh {
   std::vector<float> offsets;             // (N x k) row-major, rounded up so the slabs stay conservative
   std::vector<glm::vec3> node_vertices;   // support points of all nodes, see BvhNode::vert_first
   std::vector<uint32_t> leaf_triangles;   // triangle indices in leaf order
+  std::vector<uint32_t> parent;           // (N) each node's parent, kInvalidNode for the root
+  std::vector<uint32_t> leaf_of_triangle; // (T) the leaf holding each triangle: ray casts start there
   double length_scale = 1.0;  // diagonal of the mesh's AABB; every tolerance is a multiple of it
   double cull_slop = 0.0;     // kCullSlop * (length_scale + largest |coordinate|): float storage error bound
   BvhStats stats;
