@@ -129,6 +129,31 @@ TEST_F(LifecycleTest, BinaryModelStepsAsItsSource) {
   EXPECT_LT(d_loaded->qpos[2], 0.13);
 }
 
+// A model compiled again later in the process, after other models (kcbp's build cache then
+// holds another build, and the heap is in another state), steps bit for bit as the first time:
+// the k-CBP build once depended on the heap through CGAL's hull order.
+TEST_F(LifecycleTest, SceneCompiledAgainAfterOtherWorkStepsAlike) {
+  std::vector<mjtNum> first;
+  {
+    ModelPtr m = Scene("bowl_stack.xml");
+    ASSERT_TRUE(m);
+    DataPtr d(mj_makeData(m.get()));
+    first = Trajectory(m.get(), d.get(), 300);
+  }
+  for (const char* other : {"mug_peg.xml", "ball_torus.xml", "mug_hook.xml"}) {
+    ModelPtr o = Scene(other);
+    ASSERT_TRUE(o) << other;
+    DataPtr d(mj_makeData(o.get()));
+    Trajectory(o.get(), d.get(), 20);
+  }
+  std::vector<std::vector<double>> heap(300);  // the state of the heap that the build sees
+  for (size_t i = 0; i < heap.size(); ++i) heap[i].resize(1 + (i * 7919) % 5000);
+  ModelPtr again = Scene("bowl_stack.xml");
+  ASSERT_TRUE(again);
+  DataPtr d(mj_makeData(again.get()));
+  EXPECT_TRUE(BitIdentical(first, Trajectory(again.get(), d.get(), 300)));
+}
+
 TEST_F(LifecycleTest, ResetDataReplaysIdentically) {
   std::string error;
   ModelPtr m = LoadXmlString(TorusBallXml(), &error);

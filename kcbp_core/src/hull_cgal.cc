@@ -3,6 +3,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -52,6 +53,33 @@ bool spans_volume(const std::vector<glm::dvec3>& points) {
   return i3 < n;
 }
 
+// The hull's points in the order of their first input index, each triangle starting at its
+// lowest point (orientation kept), the triangles in lexicographic order. CGAL's own order comes
+// from its containers and changes with the state of the heap: the same points gave their hull in
+// another order from one call to the next in one process (measured: 13 to 20 of 20 rebuilds of a
+// shipped mesh's k-CBP differed in their last bits), so everything downstream (face merging,
+// k-means, the BVH's offsets and so every contact) depended on what ran before.
+namespace {
+
+void canonical_order(ConvexHull& hull) {
+  const size_t n = hull.points.size();
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return hull.source[x] < hull.source[y]; });  // distinct: one point per position
+  std::vector<uint32_t> rank(n);
+  std::vector<glm::dvec3> points(n);
+  std::vector<uint32_t> source(n);
+  for (uint32_t r = 0; r < n; ++r) rank[order[r]] = r, points[r] = hull.points[order[r]], source[r] = hull.source[order[r]];
+  hull.points.swap(points), hull.source.swap(source);
+  for (auto& t : hull.triangles) {
+    for (auto& v : t) v = rank[v];
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  }
+  std::sort(hull.triangles.begin(), hull.triangles.end());
+}
+
+}  // namespace
+
 ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
   // CGAL's exact fallback converts every coordinate to a GMP rational, and GMP raises SIGFPE on a
   // NaN or an infinity (found by fuzzing: dual points of a set 1e-307 thick overflowed). Refuse
@@ -88,6 +116,7 @@ ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
     }
     if (i == 3) hull.triangles.push_back(tri);
   }
+  canonical_order(hull);
   // Volume by tetrahedra from the hull's centroid (inside, so every term is non-negative).
   glm::dvec3 c(0.0);
   for (const auto& p : hull.points) c += p;

@@ -77,6 +77,28 @@ TEST(Build, EveryShippedMeshIsBoundedTightly) {
   EXPECT_GT(sum_tau, 1.05 * sum_dop) << "the k-CBP should be tighter than the 26-DOP";
 }
 
+// The same points give the same k-CBP, bit for bit, whatever ran before in the process: CGAL's
+// hull came out in an order that followed the heap's state, and so did every later step (the
+// bowl's k-CBP differed in 13 of 20 rebuilds with allocations between them).
+TEST(Build, SamePointsGiveTheSameKcbpWhateverRanBefore) {
+  const auto meshes = test::shipped_meshes();
+  ASSERT_GE(meshes.size(), 3u);
+  for (const auto& path : meshes) {
+    const TriMesh m = read_mesh(path);
+    if (!spans_volume(m.vertices)) continue;
+    const BuildResult first = build_kcbp(m.vertices, BuildOptions{}, path);
+    for (int round = 0; round < 4; ++round) {
+      std::vector<std::vector<double>> heap(50 + 37 * round);  // other work's allocations
+      for (size_t i = 0; i < heap.size(); ++i) heap[i].resize(1 + (i * 7919 + round) % 3000);
+      exact_hull(test::random_cloud(2000 + 500 * round, round + 1));
+      const BuildResult again = build_kcbp(m.vertices, BuildOptions{}, path);
+      ASSERT_EQ(again.polytope.normals, first.polytope.normals) << path << " round " << round;
+      ASSERT_EQ(again.polytope.offsets, first.polytope.offsets) << path << " round " << round;
+      ASSERT_EQ(again.polytope.vertices, first.polytope.vertices) << path << " round " << round;
+    }
+  }
+}
+
 TEST(Build, RefinementDoesNotLoosen) {
   const auto pts = test::random_cloud(30000, 8);
   BuildOptions thesis, refined;
