@@ -32,6 +32,24 @@ TEST(ApproxHull, ExtremesAreInputPointsWithinTheBound) {
   }
 }
 
+// Threads scan consecutive ranges and merge: the same extremes as one pass, ties included. The
+// cloud repeats 4000 points 50 times (every extreme value is reached once per copy, in every
+// range) with coordinates on a coarse lattice (ties between distinct points too).
+TEST(ApproxHull, ThreadedScanFindsTheSameExtremesAsOnePass) {
+  auto base = test::random_cloud(4000, 9);
+  for (auto& p : base) p = glm::round(p * 64.0) / 64.0;
+  std::vector<glm::dvec3> pts;
+  for (int copy = 0; copy < 50; ++copy) pts.insert(pts.end(), base.begin(), base.end());
+  const ApproxHull one = approximate_hull(pts, 10, 1);
+  for (unsigned threads : {0u, 2u, 3u, 7u}) {
+    const ApproxHull many = approximate_hull(pts, 10, threads);
+    EXPECT_EQ(many.extreme_points, one.extreme_points) << threads << " threads";
+    EXPECT_EQ(many.hull.points, one.hull.points) << threads << " threads";
+  }
+  // Every extreme is the first copy's: no later copy of a tied point was taken.
+  for (uint32_t i : one.extreme_points) EXPECT_LT(i, base.size());
+}
+
 TEST(ApproxHull, InnerHullIsInsideAndCloseToTheExactHull) {
   const auto pts = test::random_cloud(50000, 5);
   const double exact = exact_hull(pts).volume;

@@ -24,7 +24,9 @@ struct ApproxHull {
 // Principal axes of a point set (columns, unit, by decreasing spread) and its centroid.
 void principal_axes(const std::vector<glm::dvec3>& points, glm::dmat3& out_axes, glm::dvec3& out_centroid);
 
-// grid >= 1. Throws InputError when the extremes span no volume.
-ApproxHull approximate_hull(const std::vector<glm::dvec3>& points, int grid);
+// grid >= 1. Throws InputError when the extremes span no volume. threads: how many scan the
+// points, 0 for one per core (up to 8) from 2^17 points on and one below; the answer is the same
+// for any count (ties go to the first point either way).
+ApproxHull approximate_hull(const std::vector<glm::dvec3>& points, int grid, unsigned threads = 0);
 
 }  // namespace kcbp
