@@ -4,6 +4,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "kcbp/bvh.h"
+#include "kcbp/collide.h"
 #include "kcbp/error.h"
 #include "kcbp/hull.h"
 #include "kcbp/mesh_io.h"
@@ -96,6 +98,19 @@ TEST(Build, SamePointsGiveTheSameKcbpWhateverRanBefore) {
       ASSERT_EQ(again.polytope.offsets, first.polytope.offsets) << path << " round " << round;
       ASSERT_EQ(again.polytope.vertices, first.polytope.vertices) << path << " round " << round;
     }
+  }
+  // And the BVH over the mesh (its normals, node offsets and Embree's topology).
+  const TriMesh m = read_mesh(meshes.front());
+  const auto first = build_mesh_bvh(m, {});
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::vector<float>> heap(80 + 51 * round);
+    for (size_t i = 0; i < heap.size(); ++i) heap[i].resize(1 + (i * 104729 + round) % 4000);
+    exact_hull(test::random_cloud(3000, round + 7));
+    const auto again = build_mesh_bvh(m, {});
+    ASSERT_EQ(again->normals, first->normals) << meshes.front();
+    ASSERT_EQ(again->offsets, first->offsets) << meshes.front();
+    ASSERT_EQ(again->leaf_triangles, first->leaf_triangles) << meshes.front();
+    ASSERT_EQ(again->node_vertices, first->node_vertices) << meshes.front();
   }
 }
 
