@@ -18,6 +18,7 @@ add_library(kcbp_core STATIC
   # collision
   src/bvh_build.cc
   src/bvh_ray.cc
+  src/orient.cc
   src/clip_polytope.cc
   src/collide_common.cc
   src/collide_mesh.cc
@@ -49,7 +50,7 @@ target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
 
 set(KCBP_CORE_TESTS approx_hull build convexity halfspace mesh_io normals sphere_partition support_search)
 # collision core
-list(APPEND KCBP_CORE_TESTS collide_pairs collide_contacts candidate_cache ray_cast)
+list(APPEND KCBP_CORE_TESTS collide_pairs collide_contacts candidate_cache ray_cast orient)
 if(KCBP_BUILD_TESTS)
   foreach(t ${KCBP_CORE_TESTS})
     kcbp_test(test_${t} tests/test_${t}.cc LIBS kcbp_core)

@@ -184,6 +184,22 @@ double MujocoHullVolume(const mjModel* m, int mesh) {
   return volume;
 }
 
+// Always said (not only when verbose): an asset whose faces were wound wrongly collided wrongly
+// before kcbp turned them (meshes passed through each other), and may elsewhere.
+void ReportOrientation(const mjModel* m, int g, const BvhStats& s, size_t faces) {
+  std::string why;
+  auto add = [&](const std::string& part) { why += (why.empty() ? "" : "; ") + part; };
+  if (s.inside_out) add("inside out (its closed surface encloses a negative volume)");
+  if (s.open_pieces_turned > 0)
+    add(std::to_string(s.open_pieces_turned) + " open piece(s) faced inward (rays from their faces cross the mesh an odd number of times)");
+  if (s.inconsistent_pieces > 0) add("faces wound against their neighbours in " + std::to_string(s.inconsistent_pieces) + " piece(s)");
+  if (s.turned_faces > 0)
+    std::fprintf(stderr, "kcbp.collision: %s: %s; kcbp turned %d of its %zu faces\n", GeomLabel(m, g).c_str(), why.c_str(), s.turned_faces, faces);
+  if (s.non_orientable_pieces > 0)
+    std::fprintf(stderr, "kcbp.collision: %s: %d piece(s) have no consistent winding (a Moebius-like surface): inside and outside, and so contacts there, are uncertain\n",
+                 GeomLabel(m, g).c_str(), s.non_orientable_pieces);
+}
+
 bool Verbose(const Plan& plan) {
   const char* env = std::getenv("KCBP_VERBOSE");
   if (env && env[0] && std::strcmp(env, "0") != 0) return true;
@@ -241,6 +257,7 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
       if (!search) search = MakeSearch(c, tri.vertices.size());
       options.search = search.get();  // null: the core's fast CPU search
       build->geom_bvh[g] = built[id] = build_mesh_bvh(tri, options);
+      ReportOrientation(m, g, bvh_stats(*build->geom_bvh[g]), tri.triangles.size());
       build->meshes_built += 1;
       build->triangles_built += static_cast<int64_t>(tri.triangles.size());
     } catch (const std::exception& e) {

@@ -1,6 +1,13 @@
 // Assembly-like scenes: a peg through its hole, a nut on its bolt's thread, nested bowls.
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -45,6 +52,53 @@ TEST_F(AssemblyTest, NutStaysOnBoltThread) {
   const mjtNum* nut = BodyPos(m.get(), d.get(), "nut");
   EXPECT_NEAR(nut[2], z0, 1e-3);
   EXPECT_LT(std::hypot(nut[0], nut[1]), 1e-3);
+}
+
+// The same nut and bolt with every face of both files wound the other way (an exporter's inside-out
+// mesh, which MuJoCo compiles as it is): kcbp turns them back and the nut moves as with the files
+// as shipped. Not bit for bit: MuJoCo's own processing of the turned files differs in its last
+// bits (the mesh frames by 2e-13 rad, vertices by 1e-10 m). Before, the inside-out threads pushed
+// the nut 22 mm off its bolt.
+TEST_F(AssemblyTest, InsideOutNutAndBoltHoldAsShipped) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("kcbp_inside_out_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string xml = SceneText("nut_bolt.xml");
+  for (const char* name : {"factory_nut_m16.obj", "factory_bolt_m16.obj"}) {
+    std::ifstream in(ModelsDir() + "/meshes/" + name);
+    ASSERT_TRUE(in) << name;
+    std::ofstream out(dir / name);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("f ", 0) == 0) {  // "f a b c" -> "f a c b"
+        std::istringstream words(line.substr(2));
+        std::string a, b, c;
+        words >> a >> b >> c;
+        line = "f " + a + " " + c + " " + b;
+      }
+      out << line << "\n";
+    }
+    const std::string attribute = std::string("file=\"") + name + "\"";
+    const size_t at = xml.find(attribute);
+    ASSERT_NE(at, std::string::npos) << name;
+    xml.replace(at, attribute.size(), "file=\"" + (dir / name).string() + "\"");
+  }
+  std::string error;
+  ModelPtr turned = LoadXmlString(xml, &error);
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(turned) << error;
+  ModelPtr shipped = Scene("nut_bolt.xml");
+  ASSERT_TRUE(shipped);
+  DataPtr d_turned(mj_makeData(turned.get())), d_shipped(mj_makeData(shipped.get()));
+  std::vector<mjtNum> a, b;
+  for (int i = 0; i < 300; ++i) {
+    mj_step(turned.get(), d_turned.get()), mj_step(shipped.get(), d_shipped.get());
+    a.insert(a.end(), d_turned->qpos, d_turned->qpos + turned->nq);
+    b.insert(b.end(), d_shipped->qpos, d_shipped->qpos + shipped->nq);
+  }
+  double largest = 0;
+  for (size_t i = 0; i < a.size(); ++i) largest = std::max(largest, std::fabs(a[i] - b[i]));
+  EXPECT_LT(largest, 1e-6) << "the turned files' nut strays from the shipped files' by up to " << largest;
+  EXPECT_LT(std::hypot(d_turned->qpos[0], d_turned->qpos[1]), 1e-3);
 }
 
 TEST_F(AssemblyTest, HullThrowsNutOffBolt) {

@@ -14,6 +14,7 @@
 #include "kcbp/bvh.h"
 #include "kcbp/clip_polytope.h"
 #include "kcbp/error.h"
+#include "orient.h"
 #include "kcbp/mesh_limits.h"
 #include "kcbp/sphere_partition.h"
 
@@ -74,6 +75,21 @@ float round_up(double d) {
   return static_cast<double>(f) < d ? next_float_up(f) : f;  // NaN and infinities stay
 }
 float round_down(double d) { return -round_up(-d); }
+
+// round_up over an array, written as selects on the bit patterns so that the loop vectorises
+// (measured: the scalar loop was a tenth of a 5k-triangle build's own time). The same floats.
+void round_up_all(const double* in, float* out, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    const double d = in[i];
+    const float f = static_cast<float>(d);
+    int32_t u;
+    std::memcpy(&u, &f, 4);
+    const int32_t step = u < 0 ? u - 1 : u + 1;       // away from zero: up for f > 0, towards zero for f < 0
+    const int32_t up = (u & 0x7fffffff) == 0 ? 1 : step;  // +0 or -0: the smallest subnormal
+    const int32_t r = static_cast<double>(f) < d ? up : u;
+    std::memcpy(&out[i], &r, 4);
+  }
+}
 
 std::vector<glm::dvec3> node_normals(const TriMesh& mesh, const MeshBvhOptions& o) {
   if (o.normals == NodeNormals::kMeshKcbp) {
@@ -173,6 +189,9 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   b.length_scale = diag > 0 ? diag : std::max(max_abs, 1.0);  // a mesh of one repeated point still gets a scale
   b.cull_slop = kCullSlop * (b.length_scale + max_abs);
 
+  build_adjacency(b);
+  // Faces wound consistently and outward (orient.h): the contacts read inside from the winding.
+  detail::Orientation orientation = detail::orient_faces(b.vertices, b.weld, b.adj_begin, b.adj, b.triangles);
   b.triangle_normals.resize(nt), b.triangle_cross.resize(nt);
   for (size_t t = 0; t < nt; ++t) {
     const auto& tri = b.triangles[t];
@@ -181,7 +200,6 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     b.triangle_normals[t] = len > 0 ? n / len : glm::dvec3(0.0);  // len > 0 guards; zero-area keeps 0
     b.triangle_cross[t] = n;
   }
-  build_adjacency(b);
 
   b.normals = node_normals(mesh, options);
   for (const auto& n : b.normals) b.normals_f.push_back(glm::vec3(n));
@@ -303,7 +321,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     }
   }
   b.offsets.resize(nn * k);
-  for (size_t i = 0; i < nn * k; ++i) b.offsets[i] = round_up(off[i]);
+  round_up_all(off.data(), b.offsets.data(), nn * k);
 
   // Support points: a leaf's own vertices, an inner node's clipped box.
   std::vector<glm::dvec3> verts;
@@ -338,6 +356,14 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     for (const auto& v : verts) b.node_vertices.push_back(glm::vec3(v));
   }
 
+  // Open pieces by ray parity, now that rays can be cast (orient.h).
+  detail::orient_open_pieces(b, orientation);
+  b.stats.turned_faces = 0;
+  for (size_t t = 0; t < nt; ++t) b.stats.turned_faces += b.triangles[t] != mesh.triangles[t];
+  b.stats.inside_out = orientation.inside_out;
+  b.stats.inconsistent_pieces = static_cast<int>(orientation.inconsistent);
+  b.stats.non_orientable_pieces = static_cast<int>(orientation.non_orientable);
+  b.stats.open_pieces_turned = static_cast<int>(orientation.open_turned);
   b.stats.nodes = static_cast<int>(nn);
   b.stats.bytes_per_node = static_cast<double>(nn * sizeof(BvhNode) + b.offsets.size() * sizeof(float) +
                                                b.node_vertices.size() * sizeof(glm::vec3) + b.parent.size() * sizeof(uint32_t)) /

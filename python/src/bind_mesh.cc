@@ -43,6 +43,11 @@ nb::object stats_dict(const BvhStats& s) {
   d["bytes_per_node"] = s.bytes_per_node;
   d["build_ms"] = s.build_ms;
   d["mean_node_vertices"] = s.mean_node_vertices;
+  d["turned_faces"] = s.turned_faces;
+  d["inside_out"] = s.inside_out;
+  d["inconsistent_pieces"] = s.inconsistent_pieces;
+  d["non_orientable_pieces"] = s.non_orientable_pieces;
+  d["open_pieces_turned"] = s.open_pieces_turned;
   return d;
 }
 
@@ -85,12 +90,14 @@ void bind_mesh(nb::module_& m) {
           const auto& t = s.bvh->triangles;
           const size_t shape[2] = {t.size(), 3};
           return nb::ndarray<nb::numpy, const uint32_t, nb::ndim<2>>(reinterpret_cast<const uint32_t*>(t.data()), 2, shape);
-        }, "(T, 3) uint32, read-only")
+        }, "(T, 3) uint32, read-only; as given, but for faces the build turned to wind them outward "
+           "(stats['turned_faces'])")
       .def_prop_ro("normals", [](const PyMesh& s) { return view_points(s.bvh->normals); },
                    "(k, 3) the normal set shared by every node volume")
       .def_prop_ro("length_scale", [](const PyMesh& s) { return s.bvh->length_scale; }, "diagonal of the mesh's bounding box")
       .def_prop_ro("stats", [](const PyMesh& s) { return stats_dict(bvh_stats(*s.bvh)); },
-                   "nodes, leaves, depth, bytes_per_node, build_ms, mean_node_vertices")
+                   "nodes, leaves, depth, bytes_per_node, build_ms, mean_node_vertices, and the faces the build turned to wind "
+                   "them outward: turned_faces, inside_out, inconsistent_pieces, non_orientable_pieces, open_pieces_turned")
       .def("__repr__", [](const PyMesh& s) {
         return "<kcbp.Mesh '" + s.bvh->name + "' triangles=" + std::to_string(s.bvh->triangles.size()) +
                " k=" + std::to_string(s.bvh->k()) + " nodes=" + std::to_string(s.bvh->stats.nodes) + ">";

@@ -21,6 +21,19 @@ def test_mesh_keeps_its_geometry_and_stats(cube):
     assert cube.length_scale == pytest.approx(3 ** 0.5)
 
 
+def test_an_inside_out_mesh_is_turned_back_and_collides_as_the_mesh(cube):
+    v, f = box_mesh(0.5)
+    turned = kcbp.Mesh(v, f[:, [0, 2, 1]], k=14, leaf=2, name="inside-out cube")
+    assert cube.stats["turned_faces"] == 0 and not cube.stats["inside_out"]
+    assert turned.stats["turned_faces"] == 12 and turned.stats["inside_out"]
+    np.testing.assert_array_equal(turned.faces, cube.faces)
+    pose = ([0.9, 0.05, 0], [1, 0, 0, 0])
+    a, b = kcbp.collide(cube, None, cube, pose), kcbp.collide(turned, None, turned, pose)
+    assert len(a) >= 1
+    np.testing.assert_array_equal(a.dist, b.dist)
+    np.testing.assert_array_equal(a.normal, b.normal)
+
+
 # Found by this test and the harness: face-on-face overlaps gave dist 0 (no vertex strictly inside;
 # the coplanar side faces reported a point outside their overlap). Fixed in triangle_tests.cc
 # (coplanar crossing point) and mesh_contacts.cc (lens thickness and mid-lens position).

@@ -65,6 +65,13 @@ struct BvhStats {
   int nodes = 0, leaves = 0, depth = 0;
   double bytes_per_node = 0, build_ms = 0;
   double mean_node_vertices = 0;  // support points per node (leaf: its triangles' vertices)
+  // Faces the build turned so that the winding is consistent and outward (the contacts read
+  // inside from it): all of them for an inside-out mesh, the smaller area of a piece whose faces
+  // disagreed. Pieces no winding makes consistent are counted and left as they are.
+  int turned_faces = 0;
+  bool inside_out = false;
+  int inconsistent_pieces = 0, non_orientable_pieces = 0;
+  int open_pieces_turned = 0;  // open pieces (with holes) turned as wholes: most of their faces faced inward by ray parity
 };
 
 class MeshBvh;  // defined in bvh.h; immutable once built
