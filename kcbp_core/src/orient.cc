@@ -135,9 +135,9 @@ Orientation orient_faces(const std::vector<glm::dvec3>& vertices, const std::vec
 
 namespace {
 
-// Rays cost: each crosses the whole mesh (measured: 25 us a ray on a 5k-face bowl, where the
-// build takes 4 ms). A piece's faces agree already (the walk made them), so a few decide.
-constexpr uint32_t kRaysPerPiece = 7;
+// A piece's faces agree already (the walk made them), so a few rays decide; each crosses the
+// whole mesh (measured: 7 rays 0.02 ms on a 5k-face bowl whose build takes 4 ms).
+constexpr uint32_t kRaysPerPiece = 15;
 constexpr uint32_t kRaysPerMesh = 1024;  // a soup of many open pieces: the first ones get rays
 
 // How many times the ray from o along d (unit) crosses the mesh, a hit and any other at the same
@@ -158,22 +158,30 @@ int crossings(const MeshBvh& b, glm::dvec3 o, const glm::dvec3& d, double reach,
 
 uint32_t orient_open_pieces(MeshBvh& b, Orientation& o) {
   const uint32_t nf = static_cast<uint32_t>(b.triangles.size());
-  std::vector<std::vector<uint32_t>> faces(o.pieces), voters(o.pieces);  // every face of a piece; those with an area
-  for (uint32_t f = 0; f < nf; ++f) {
-    if (o.piece_decided[o.piece_of[f]]) continue;
-    faces[o.piece_of[f]].push_back(f);
-    if (b.triangle_normals[f] != glm::dvec3(0.0)) voters[o.piece_of[f]].push_back(f);
+  // The faces of each piece still undecided, grouped by piece (counting sort: O(faces) memory
+  // however many pieces a soup has).
+  std::vector<uint32_t> begin(o.pieces + 1, 0), members(nf);
+  for (uint32_t f = 0; f < nf; ++f)
+    if (!o.piece_decided[o.piece_of[f]]) ++begin[o.piece_of[f] + 1];
+  for (uint32_t p = 0; p < o.pieces; ++p) begin[p + 1] += begin[p];
+  {
+    std::vector<uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (uint32_t f = 0; f < nf; ++f)
+      if (!o.piece_decided[o.piece_of[f]]) members[fill[o.piece_of[f]]++] = f;
   }
   const double reach = 4 * b.length_scale, step = 1e-9 * b.length_scale;
   uint32_t budget = kRaysPerMesh, turned = 0;
+  std::vector<uint32_t> voters;  // the piece's faces with an area (a zero-area face has no normal)
   for (uint32_t p = 0; p < o.pieces && budget > 0; ++p) {
-    const std::vector<uint32_t>& list = voters[p];
-    if (list.empty()) continue;
-    const uint32_t rays = std::min<uint32_t>({kRaysPerPiece, budget, static_cast<uint32_t>(list.size())});
+    voters.clear();
+    for (uint32_t i = begin[p]; i < begin[p + 1]; ++i)
+      if (b.triangle_normals[members[i]] != glm::dvec3(0.0)) voters.push_back(members[i]);
+    if (voters.empty()) continue;
+    const uint32_t rays = std::min<uint32_t>({kRaysPerPiece, budget, static_cast<uint32_t>(voters.size())});
     budget -= rays;
     double inward = 0, outward = 0;
     for (uint32_t r = 0; r < rays; ++r) {
-      const uint32_t f = list[size_t(r) * list.size() / rays];  // spread over the piece
+      const uint32_t f = voters[size_t(r) * voters.size() / rays];  // spread over the piece
       const Tri t = triangle(b, f);
       const glm::dvec3 c = (t.v[0] + t.v[1] + t.v[2]) / 3.0, n = b.triangle_normals[f];
       const double area = 0.5 * glm::length(b.triangle_cross[f]);
@@ -181,7 +189,8 @@ uint32_t orient_open_pieces(MeshBvh& b, Orientation& o) {
     }
     if (!(inward > 2 * outward)) continue;
     ++o.open_turned;
-    for (uint32_t f : faces[p]) {
+    for (uint32_t i = begin[p]; i < begin[p + 1]; ++i) {
+      const uint32_t f = members[i];
       std::swap(b.triangles[f][1], b.triangles[f][2]);
       b.triangle_normals[f] = -b.triangle_normals[f], b.triangle_cross[f] = -b.triangle_cross[f];  // exact: cross(c, b) = -cross(b, c)
       ++turned;

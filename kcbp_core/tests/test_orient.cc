@@ -82,6 +82,28 @@ TEST(Orient, SomeTurnedFacesOfATorusAreTurnedBack) {
   EXPECT_EQ(mostly->triangles, right->triangles);
 }
 
+// A torus with a hole in its surface (20 faces gone) is open: no volume to read the winding from.
+// Turned inside out, rays from its faces along their normals cross it an odd number of times,
+// and it is turned back. A lone open sheet (a disc) has no inside: either winding is kept.
+TEST(Orient, OpenMeshesAreWoundOutwardByRayParity) {
+  TriMesh holed = test::torus(1.0, 0.35, 32, 16);
+  holed.triangles.erase(holed.triangles.begin() + 100, holed.triangles.begin() + 120);
+  const auto right = build_mesh_bvh(holed, {}), fixed = build_mesh_bvh(turned(holed), {});
+  EXPECT_EQ(bvh_stats(*right).turned_faces, 0);
+  EXPECT_FALSE(bvh_stats(*fixed).inside_out);  // no closed piece
+  EXPECT_EQ(bvh_stats(*fixed).open_pieces_turned, 1);
+  EXPECT_EQ(fixed->triangles, right->triangles);
+  TriMesh disc;
+  disc.vertices.push_back({0, 0, 0});
+  for (int i = 0; i < 16; ++i) disc.vertices.push_back({std::cos(2 * M_PI * i / 16), std::sin(2 * M_PI * i / 16), 0});
+  for (uint32_t i = 0; i < 16; ++i) disc.triangles.push_back({0, 1 + i, 1 + (i + 1) % 16});
+  for (const TriMesh& d : {disc, turned(disc)}) {
+    const auto b = build_mesh_bvh(d, {});
+    EXPECT_EQ(bvh_stats(*b).turned_faces, 0);
+    EXPECT_EQ(b->triangles, d.triangles);
+  }
+}
+
 TEST(Orient, HollowShellKeepsItsInnerWallInward) {
   // A ball with a spherical cavity: the outer surface outward, the inner one facing the cavity
   // (inward), as a closed solid with a void is wound. Only the sum of volumes decides.
