@@ -82,11 +82,11 @@ void round_up_all(const double* in, float* out, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     const double d = in[i];
     const float f = static_cast<float>(d);
-    int32_t u;
+    uint32_t u;  // unsigned: -0's pattern minus one wraps (defined) where int32_t overflowed (UBSan)
     std::memcpy(&u, &f, 4);
-    const int32_t step = u < 0 ? u - 1 : u + 1;       // away from zero: up for f > 0, towards zero for f < 0
-    const int32_t up = (u & 0x7fffffff) == 0 ? 1 : step;  // +0 or -0: the smallest subnormal
-    const int32_t r = static_cast<double>(f) < d ? up : u;
+    const uint32_t step = (u >> 31) ? u - 1 : u + 1;      // up for f > 0, towards zero for f < 0
+    const uint32_t up = (u & 0x7fffffffu) == 0 ? 1u : step;  // +0 or -0: the smallest subnormal
+    const uint32_t r = static_cast<double>(f) < d ? up : u;
     std::memcpy(&out[i], &r, 4);
   }
 }
