@@ -76,21 +76,6 @@ float round_up(double d) {
 }
 float round_down(double d) { return -round_up(-d); }
 
-// round_up over an array, written as selects on the bit patterns so that the loop vectorises
-// (measured: the scalar loop was a tenth of a 5k-triangle build's own time). The same floats.
-void round_up_all(const double* in, float* out, size_t n) {
-  for (size_t i = 0; i < n; ++i) {
-    const double d = in[i];
-    const float f = static_cast<float>(d);
-    uint32_t u;  // unsigned: -0's pattern minus one wraps (defined) where int32_t overflowed (UBSan)
-    std::memcpy(&u, &f, 4);
-    const uint32_t step = (u >> 31) ? u - 1 : u + 1;      // up for f > 0, towards zero for f < 0
-    const uint32_t up = (u & 0x7fffffffu) == 0 ? 1u : step;  // +0 or -0: the smallest subnormal
-    const uint32_t r = static_cast<double>(f) < d ? up : u;
-    std::memcpy(&out[i], &r, 4);
-  }
-}
-
 std::vector<glm::dvec3> node_normals(const TriMesh& mesh, const MeshBvhOptions& o) {
   if (o.normals == NodeNormals::kMeshKcbp) {
     BuildOptions b;
@@ -302,12 +287,19 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   SupportResult supports;
   search.search(problem, supports);
 
-  // Offsets and boxes bottom-up (reverse pre-order visits children before parents).
-  std::vector<double> off(nn * k, -INFINITY);
+  // Offsets and boxes bottom-up (reverse pre-order visits children before parents). The float
+  // offsets are rounded up at the leaves and maxed upwards: rounding up is monotonic, so that is
+  // the rounded-up maximum, bit for bit, without a double array of them (measured: its page
+  // faults, zeroing and rounding pass were 8% of a 5k-face build). Inner nodes that clip their
+  // boxes by the planes keep the exact double offsets as well.
+  std::vector<double> off;  // only with inner_vertices
+  if (options.inner_vertices) off.assign(nn * k, -INFINITY);
+  b.offsets.assign(nn * k, -INFINITY);
   std::vector<glm::dvec3> box_lo(nn, glm::dvec3(INFINITY)), box_hi(nn, glm::dvec3(-INFINITY));
   for (size_t g = 0; g < leaf_ids.size(); ++g) {
     const uint32_t id = leaf_ids[g];
-    std::copy(&supports.offset[g * k], &supports.offset[g * k] + k, &off[size_t(id) * k]);
+    for (int j = 0; j < k; ++j) b.offsets[size_t(id) * k + j] = round_up(supports.offset[g * k + j]);
+    if (options.inner_vertices) std::copy(&supports.offset[g * k], &supports.offset[g * k] + k, &off[size_t(id) * k]);
     for (uint32_t m = group_begin[g]; m < group_begin[g + 1]; ++m)
       box_lo[id] = glm::min(box_lo[id], b.vertices[members[m]]), box_hi[id] = glm::max(box_hi[id], b.vertices[members[m]]);
   }
@@ -316,12 +308,14 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     if (n.leaf()) continue;
     for (uint32_t c : n.child) {
       if (c == kInvalidNode) continue;
-      for (int j = 0; j < k; ++j) off[i * k + j] = std::max(off[i * k + j], off[size_t(c) * k + j]);
+      float* mine = &b.offsets[i * k];
+      const float* child = &b.offsets[size_t(c) * k];
+      for (int j = 0; j < k; ++j) mine[j] = std::max(mine[j], child[j]);
+      if (options.inner_vertices)
+        for (int j = 0; j < k; ++j) off[i * k + j] = std::max(off[i * k + j], off[size_t(c) * k + j]);
       box_lo[i] = glm::min(box_lo[i], box_lo[c]), box_hi[i] = glm::max(box_hi[i], box_hi[c]);
     }
   }
-  b.offsets.resize(nn * k);
-  round_up_all(off.data(), b.offsets.data(), nn * k);
 
   // Support points: a leaf's own vertices, an inner node's clipped box.
   std::vector<glm::dvec3> verts;

@@ -24,6 +24,8 @@ using Mesh = CGAL::Surface_mesh<Point>;
 
 Point to_cgal(const glm::dvec3& p) { return Point(p.x, p.y, p.z); }
 
+constexpr uint32_t kNoFacet = 0xffffffffu;
+
 // Key for finding a hull vertex's input index: the exact bits of its coordinates.
 struct BitsKey {
   uint64_t b[3];
@@ -53,33 +55,6 @@ bool spans_volume(const std::vector<glm::dvec3>& points) {
   return i3 < n;
 }
 
-// The hull's points in the order of their first input index, each triangle starting at its
-// lowest point (orientation kept), the triangles in lexicographic order. CGAL's own order comes
-// from its containers and changes with the state of the heap: the same points gave their hull in
-// another order from one call to the next in one process (measured: 13 to 20 of 20 rebuilds of a
-// shipped mesh's k-CBP differed in their last bits), so everything downstream (face merging,
-// k-means, the BVH's offsets and so every contact) depended on what ran before.
-namespace {
-
-void canonical_order(ConvexHull& hull) {
-  const size_t n = hull.points.size();
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return hull.source[x] < hull.source[y]; });  // distinct: one point per position
-  std::vector<uint32_t> rank(n);
-  std::vector<glm::dvec3> points(n);
-  std::vector<uint32_t> source(n);
-  for (uint32_t r = 0; r < n; ++r) rank[order[r]] = r, points[r] = hull.points[order[r]], source[r] = hull.source[order[r]];
-  hull.points.swap(points), hull.source.swap(source);
-  for (auto& t : hull.triangles) {
-    for (auto& v : t) v = rank[v];
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-  }
-  std::sort(hull.triangles.begin(), hull.triangles.end());
-}
-
-}  // namespace
-
 ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
   // CGAL's exact fallback converts every coordinate to a GMP rational, and GMP raises SIGFPE on a
   // NaN or an infinity (found by fuzzing: dual points of a set 1e-307 thick overflowed). Refuse
@@ -99,24 +74,80 @@ ConvexHull exact_hull(const std::vector<glm::dvec3>& points, const char* what) {
   first_index.reserve(points.size() * 2);
   for (size_t i = points.size(); i-- > 0;) first_index[key_of(points[i].x, points[i].y, points[i].z)] = static_cast<uint32_t>(i);
 
+  // The hull in a canonical form: its points in the order of their first input index, each
+  // facet (faces exactly coplanar, by CGAL's exact predicate) a fan from its lowest point around
+  // its boundary, every triangle starting at its lowest point (orientation kept), the triangles
+  // in lexicographic order. CGAL's own order and its choice of diagonals across a planar facet
+  // come from its containers and changed with the state of the heap: the same points gave their
+  // hull in another order from one call to the next in one process (13 to 20 of 20 rebuilds of a
+  // shipped mesh's k-CBP differed in their last bits), and a torus's flat top in other triangles
+  // from the first call to the next, so face merging, k-means, the BVH's offsets and every
+  // contact depended on what ran before.
   ConvexHull hull;
-  std::map<Mesh::Vertex_index, uint32_t> local;
-  for (auto v : mesh.vertices()) {
-    const Point& p = mesh.point(v);
-    local[v] = static_cast<uint32_t>(hull.points.size());
-    hull.points.emplace_back(p.x(), p.y(), p.z());
-    hull.source.push_back(first_index.at(key_of(p.x(), p.y(), p.z())));
-  }
-  for (auto f : mesh.faces()) {
-    std::array<uint32_t, 3> tri{};
-    int i = 0;
-    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      if (i < 3) tri[i] = local[v];
-      ++i;
+  std::vector<uint32_t> local(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), 0);
+  {
+    std::vector<std::pair<uint32_t, Mesh::Vertex_index>> by_source;  // (first input index, vertex)
+    for (auto v : mesh.vertices()) {
+      const Point& p = mesh.point(v);
+      by_source.push_back({first_index.at(key_of(p.x(), p.y(), p.z())), v});
     }
-    if (i == 3) hull.triangles.push_back(tri);
+    std::sort(by_source.begin(), by_source.end());  // distinct: one vertex per position
+    for (const auto& [src, v] : by_source) {
+      local[v.idx()] = static_cast<uint32_t>(hull.points.size());
+      const Point& p = mesh.point(v);
+      hull.points.emplace_back(p.x(), p.y(), p.z());
+      hull.source.push_back(src);
+    }
   }
-  canonical_order(hull);
+  const size_t nf = mesh.number_of_faces() + mesh.number_of_removed_faces();
+  std::vector<uint32_t> parent(nf);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](uint32_t x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+  for (auto h : mesh.halfedges()) {
+    const auto o = mesh.opposite(h);
+    if (mesh.is_border(h) || mesh.is_border(o) || mesh.face(h).idx() > mesh.face(o).idx()) continue;  // each inner edge once
+    if (CGAL::coplanar(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)), mesh.point(mesh.target(mesh.next(h))),
+                       mesh.point(mesh.target(mesh.next(o)))))
+      parent[find(mesh.face(h).idx())] = find(mesh.face(o).idx());
+  }
+  auto facet = [&](Mesh::Halfedge_index h) { return mesh.is_border(h) ? kNoFacet : find(mesh.face(h).idx()); };
+  std::vector<char> done(nf, 0);
+  std::vector<uint32_t> loop;
+  for (auto f : mesh.faces()) {
+    const uint32_t r = find(f.idx());
+    if (done[r]) continue;
+    done[r] = 1;
+    // The facet's boundary, from a halfedge of f whose other side is another facet, each next
+    // one found by turning about the current one's target inside the facet.
+    Mesh::Halfedge_index start = mesh.halfedge(f);
+    bool found = false;
+    for (auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh))
+      if (!found && facet(mesh.opposite(h)) != r) start = h, found = true;
+    loop.clear();
+    bool simple = found;
+    Mesh::Halfedge_index h = start;
+    do {
+      loop.push_back(local[mesh.target(h).idx()]);
+      Mesh::Halfedge_index n = mesh.next(h);
+      for (size_t guard = 0; facet(mesh.opposite(n)) == r && guard < nf; ++guard) n = mesh.next(mesh.opposite(n));
+      h = n;
+    } while (h != start && loop.size() <= nf);
+    simple = simple && h == start;
+    if (!simple || loop.size() < 3) {  // not one boundary loop (not seen on a hull): CGAL's triangles of the facet
+      for (auto g : mesh.faces())
+        if (find(g.idx()) == r) {
+          std::array<uint32_t, 3> tri{};
+          int i = 0;
+          for (auto v : CGAL::vertices_around_face(mesh.halfedge(g), mesh)) if (i < 3) tri[i++] = local[v.idx()];
+          hull.triangles.push_back(tri);
+        }
+      continue;
+    }
+    std::rotate(loop.begin(), std::min_element(loop.begin(), loop.end()), loop.end());
+    for (size_t i = 1; i + 1 < loop.size(); ++i) hull.triangles.push_back({loop[0], loop[i], loop[i + 1]});
+  }
+  for (auto& t : hull.triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(hull.triangles.begin(), hull.triangles.end());
   // Volume by tetrahedra from the hull's centroid (inside, so every term is non-negative).
   glm::dvec3 c(0.0);
   for (const auto& p : hull.points) c += p;

@@ -9,6 +9,7 @@
 #include "kcbp/error.h"
 #include "kcbp/hull.h"
 #include "kcbp/mesh_io.h"
+#include "shapes.h"
 #include "test_support.h"
 
 namespace kcbp {
@@ -98,6 +99,15 @@ TEST(Build, SamePointsGiveTheSameKcbpWhateverRanBefore) {
       ASSERT_EQ(again.polytope.offsets, first.polytope.offsets) << path << " round " << round;
       ASSERT_EQ(again.polytope.vertices, first.polytope.vertices) << path << " round " << round;
     }
+  }
+  // A torus's hull has a planar 32-gon on top and below, which CGAL triangulated otherwise from
+  // its first call in a process to the next.
+  const TriMesh torus = test::torus(1.0, 0.35, 32, 16);
+  const auto torus_first = kcbp_normals(torus.vertices, BuildOptions{}, "torus");
+  for (int round = 0; round < 3; ++round) {
+    exact_hull(test::random_cloud(1000, round + 11));
+    ASSERT_EQ(kcbp_normals(torus.vertices, BuildOptions{}, "torus"), torus_first) << "torus round " << round;
+    ASSERT_EQ(exact_hull(torus.vertices).triangles, exact_hull(torus.vertices).triangles) << "torus round " << round;
   }
   // And the BVH over the mesh (its normals, node offsets and Embree's topology).
   const TriMesh m = read_mesh(meshes.front());
