@@ -139,14 +139,19 @@ void build_adjacency(MeshBvh& b) {
       const uint32_t u = b.weld[t[e]], v = b.weld[t[(e + 1) % 3]];
       if (u != v) slots[fill[u]++] = v, slots[fill[v]++] = u;
     }
+  // Each list deduplicated by a mark per neighbour before its sort, which then sorts half as
+  // many (every edge is listed by both its faces; measured: the sorts were half of this pass).
   b.adj_begin.assign(nv + 1, 0);
   b.adj.clear();
   b.adj.reserve(slots.size() / 2);
+  std::vector<uint32_t> listed_by(nv, kInvalidNode);
   for (size_t v = 0; v < nv; ++v) {
-    auto first = slots.begin() + count[v], last = slots.begin() + count[v + 1];
-    std::sort(first, last);
-    last = std::unique(first, last);
-    b.adj.insert(b.adj.end(), first, last);
+    const size_t start = b.adj.size();
+    for (uint32_t i = count[v]; i < count[v + 1]; ++i) {
+      const uint32_t w = slots[i];
+      if (listed_by[w] != v) listed_by[w] = static_cast<uint32_t>(v), b.adj.push_back(w);
+    }
+    std::sort(b.adj.begin() + start, b.adj.end());
     b.adj_begin[v + 1] = static_cast<uint32_t>(b.adj.size());
   }
 }
