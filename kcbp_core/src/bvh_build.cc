@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <future>
+#include <system_error>
 #include <mutex>
 #include <numeric>
 
@@ -22,6 +24,9 @@ namespace kcbp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Meshes of this many triangles build their surface on a second thread (build_mesh_bvh).
+constexpr size_t kParallelFrom = 1000;
 
 // One Embree device for the process: creating one starts its thread pool (about a millisecond).
 // rtcBuildBVH on one device is safe from several threads.
@@ -179,17 +184,36 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   b.length_scale = diag > 0 ? diag : std::max(max_abs, 1.0);  // a mesh of one repeated point still gets a scale
   b.cull_slop = kCullSlop * (b.length_scale + max_abs);
 
-  build_adjacency(b);
-  // Faces wound consistently and outward (orient.h): the contacts read inside from the winding.
-  detail::Orientation orientation = detail::orient_faces(b.vertices, b.weld, b.adj_begin, b.adj, b.triangles);
-  b.triangle_normals.resize(nt), b.triangle_cross.resize(nt);
-  for (size_t t = 0; t < nt; ++t) {
-    const auto& tri = b.triangles[t];
-    const glm::dvec3 n = glm::cross(b.vertices[tri[1]] - b.vertices[tri[0]], b.vertices[tri[2]] - b.vertices[tri[0]]);
-    const double len = glm::length(n);
-    b.triangle_normals[t] = len > 0 ? n / len : glm::dvec3(0.0);  // len > 0 guards; zero-area keeps 0
-    b.triangle_cross[t] = n;
+  // The winding and the surface (adjacency, faces, their planes) beside the node normals and the
+  // topology, which read only the input mesh: on a second thread from kParallelFrom triangles.
+  // Measured on a 6k-face mug: adjacency and winding took 1.9 of the build's 9 ms, normals 1.9,
+  // Embree's topology 2.4; builds (kcbp.Mesh, medians) went 8.8 -> 6.7 ms for the mug, 5.6 -> 5.0
+  // for a 5k-face bowl, 15.6 -> 12.4 for the 15k-face nut, 2.1 -> 1.7 for a 1.2k-face peg. This
+  // thread keeps the normals, whose support search may be GL's (a context is current on one thread).
+  auto surface = [&b, nt] {
+    build_adjacency(b);
+    // Faces wound consistently and outward (orient.h): the contacts read inside from the winding.
+    detail::Orientation orientation = detail::orient_faces(b.vertices, b.weld, b.adj_begin, b.adj, b.triangles);
+    b.triangle_normals.resize(nt), b.triangle_cross.resize(nt);
+    for (size_t t = 0; t < nt; ++t) {
+      const auto& tri = b.triangles[t];
+      const glm::dvec3 n = glm::cross(b.vertices[tri[1]] - b.vertices[tri[0]], b.vertices[tri[2]] - b.vertices[tri[0]]);
+      const double len = glm::length(n);
+      b.triangle_normals[t] = len > 0 ? n / len : glm::dvec3(0.0);  // len > 0 guards; zero-area keeps 0
+      b.triangle_cross[t] = n;
+    }
+    return orientation;
+  };
+  // Declared after `out`: an exception below waits here for the thread before `b` goes.
+  std::future<detail::Orientation> surface_done;
+  detail::Orientation orientation;
+  if (nt >= kParallelFrom) {
+    try {
+      surface_done = std::async(std::launch::async, surface);
+    } catch (const std::system_error&) {  // no thread to be had: on this one
+    }
   }
+  if (!surface_done.valid()) orientation = surface();
 
   b.normals = node_normals(mesh, options);
   for (const auto& n : b.normals) b.normals_f.push_back(glm::vec3(n));
@@ -197,9 +221,9 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
 
   // Topology.
   std::vector<RTCBuildPrimitive> prims(nt);
-  for (size_t t = 0; t < nt; ++t) {
+  for (size_t t = 0; t < nt; ++t) {  // the input's triangles: the other thread may be turning b's
     glm::dvec3 tl(INFINITY), th(-INFINITY);
-    for (uint32_t v : b.triangles[t]) tl = glm::min(tl, b.vertices[v]), th = glm::max(th, b.vertices[v]);
+    for (uint32_t v : mesh.triangles[t]) tl = glm::min(tl, mesh.vertices[v]), th = glm::max(th, mesh.vertices[v]);
     RTCBuildPrimitive& p = prims[t];
     p.lower_x = round_down(tl.x), p.lower_y = round_down(tl.y), p.lower_z = round_down(tl.z);
     p.upper_x = round_up(th.x), p.upper_y = round_up(th.y), p.upper_z = round_up(th.z);
@@ -234,7 +258,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
 
   // Flatten in depth-first pre-order: children have larger indices than their parent.
   std::vector<std::pair<const TmpNode*, uint32_t>> todo{{root, kInvalidNode}};
-  b.leaf_of_triangle.assign(b.triangles.size(), kInvalidNode);
+  b.leaf_of_triangle.assign(nt, kInvalidNode);
   std::vector<int> depth_of;
   while (!todo.empty()) {
     auto [tn, parent] = todo.back();
@@ -263,6 +287,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     }
   }
   rtcReleaseBVH(ebvh);  // frees every TmpNode: nothing below reads them
+  if (surface_done.valid()) orientation = surface_done.get();  // rethrows the thread's exception
   const size_t nn = b.nodes.size();
 
   // Inner nodes with one child (Embree gives none for binary trees, but be safe): the child
