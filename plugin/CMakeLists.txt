@@ -15,6 +15,7 @@ add_library(kcbp_collision SHARED
   kcbp_collision.cc
   config.cc
   model_build.cc
+  mesh_cache.cc
   support_backend.cc
   collision_table.cc
   contact_memory_state.cc

@@ -15,6 +15,7 @@
 #include "collision_table.h"
 #include "kcbp/convexity.h"
 #include "kcbp/mesh_limits.h"
+#include "mesh_cache.h"
 #include "support_backend.h"
 
 namespace kcbp::plugin {
@@ -209,7 +210,9 @@ bool Verbose(const Plan& plan) {
   return false;
 }
 
-std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan, std::string* error) {
+// `cache` (the Registry's, under its lock) hands over the BVHs of meshes built before, by this
+// model or another, and takes the new ones.
+std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan, MeshBvhCache& cache, std::string* error) {
   bool plan_verbose = Verbose(plan);
   auto start = std::chrono::steady_clock::now();
   auto build = std::make_shared<ModelBuild>();
@@ -231,6 +234,14 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
     if (found != built.end()) {
       build->geom_bvh[g] = found->second;
       build->geom_convex[g] = mesh_convex[m->geom_dataid[g]];
+      continue;
+    }
+    std::string key = MeshBvhCache::Key(m, m->geom_dataid[g], c.BuildKey());
+    if (const MeshBvhCache::Built* cached = cache.Find(key)) {
+      build->geom_bvh[g] = built[id] = cached->bvh;
+      build->geom_convex[g] = mesh_convex[m->geom_dataid[g]] = cached->convex;
+      ReportOrientation(m, g, bvh_stats(*cached->bvh), cached->bvh->triangles.size());
+      build->meshes_reused += 1;
       continue;
     }
     try {
@@ -258,6 +269,7 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
       options.search = search.get();  // null: the core's fast CPU search
       build->geom_bvh[g] = built[id] = build_mesh_bvh(tri, options);
       ReportOrientation(m, g, bvh_stats(*build->geom_bvh[g]), tri.triangles.size());
+      cache.Insert(std::move(key), {build->geom_bvh[g], build->geom_convex[g] != 0});
       build->meshes_built += 1;
       build->triangles_built += static_cast<int64_t>(tri.triangles.size());
     } catch (const std::exception& e) {
@@ -295,12 +307,12 @@ class Registry {
       if (auto build = found->second.lock()) return build;
     }
     // Building under the lock: a second mjData of the same model waits instead of building again.
-    std::shared_ptr<const ModelBuild> build = Build(m, slot, std::move(plan), error);
+    std::shared_ptr<const ModelBuild> build = Build(m, slot, std::move(plan), meshes_, error);
     if (!build) return nullptr;
     live_[key] = build;
     if (verbose) {
-      std::fprintf(stderr, "kcbp.collision: built %d mesh BVH(s), %lld triangles, in %.1f ms\n",
-                   build->meshes_built, static_cast<long long>(build->triangles_built), build->build_ms);
+      std::fprintf(stderr, "kcbp.collision: built %d mesh BVH(s), %lld triangles, in %.1f ms; %d from kcbp's build cache\n",
+                   build->meshes_built, static_cast<long long>(build->triangles_built), build->build_ms, build->meshes_reused);
     }
     return build;
   }
@@ -318,18 +330,38 @@ class Registry {
         it = it->second.expired() ? live_.erase(it) : std::next(it);
       }
     }
+    if (!previous) return;
+    previous.reset();  // its BVHs may now be the cache's alone: within the capacity again
+    std::lock_guard<std::mutex> lock(mutex_);
+    meshes_.Trim();
+  }
+
+  // Also the parked model build: a cache too, and clearing promises that the next compile builds.
+  void Clear() {
+    std::shared_ptr<const ModelBuild> parked;  // freed after the lock is dropped
+    std::lock_guard<std::mutex> lock(mutex_);
+    parked = std::move(parked_);
+    meshes_.Clear();
+  }
+  size_t SetMeshCapacity(size_t bytes) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const size_t before = meshes_.capacity();
+    meshes_.SetCapacity(bytes);
+    return before;
   }
 
  private:
   std::mutex mutex_;
   std::unordered_map<uint64_t, std::weak_ptr<const ModelBuild>> live_;
   std::shared_ptr<const ModelBuild> parked_;
+  MeshBvhCache meshes_;
 };
 
 }  // namespace
 
 ModelBuild::~ModelBuild() {
-  if (verbose) std::fprintf(stderr, "kcbp.collision: freed %d mesh BVH(s)\n", meshes_built);
+  // Its BVHs stay in kcbp's build cache while it has room (mesh_cache.h).
+  if (verbose) std::fprintf(stderr, "kcbp.collision: freed a model build of %d mesh BVH(s)\n", meshes_built + meshes_reused);
 }
 
 // Every live reference to a build also holds kcbp's entries in MuJoCo's collision table.
@@ -338,6 +370,9 @@ std::shared_ptr<const ModelBuild> AcquireModelBuild(const mjModel* m, int slot, 
   if (build) AcquireCollisionTable();
   return build;
 }
+
+void ClearBuildCache() { Registry::Get().Clear(); }
+size_t SetBuildCacheCapacity(size_t bytes) { return Registry::Get().SetMeshCapacity(bytes); }
 
 void ReleaseModelBuild(std::shared_ptr<const ModelBuild>* build) {
   if (!*build) return;

@@ -25,7 +25,8 @@ struct ModelBuild {
   std::vector<int> geom_build_instance;        // (ngeom) instance whose settings built geom_bvh, -1: none
   std::vector<std::shared_ptr<const MeshBvh>> geom_bvh;  // (ngeom) null where kcbp never needs it
   std::vector<char> geom_convex;               // (ngeom) the geom's mesh is convex (kcbp/convexity.h)
-  int meshes_built = 0;                        // distinct (mesh, build settings) pairs
+  int meshes_built = 0;                        // distinct (mesh, build settings) pairs built for this model
+  int meshes_reused = 0;                       // ... and found in kcbp's build cache (mesh_cache.h)
   int64_t triangles_built = 0;
   double build_ms = 0;
   bool verbose = false;                        // log its freeing too (config verbose or KCBP_VERBOSE)
@@ -41,5 +42,10 @@ std::shared_ptr<const ModelBuild> AcquireModelBuild(const mjModel* m, int slot, 
 // is released, so that MuJoCo's compile-time trial mjData and the user's first mjData share one
 // build instead of building twice.
 void ReleaseModelBuild(std::shared_ptr<const ModelBuild>* build);
+
+// kcbp's build cache of mesh BVHs (mesh_cache.h), exported as kcbp_clear_build_cache and
+// kcbp_set_build_cache_capacity (kcbp_collision_api.h).
+void ClearBuildCache();
+size_t SetBuildCacheCapacity(size_t bytes);  // returns the capacity before
 
 }  // namespace kcbp::plugin

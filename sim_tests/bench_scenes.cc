@@ -1,6 +1,8 @@
 // Step time per scene with kcbp, with MuJoCo's hull collision, with MuJoCo's octree SDF
 // (type="sdf") and, where object_sim ships one, with the convex decomposition; and compile time
-// with and without kcbp, with MuJoCo's asset cache warm and cold. Prints one table and the
+// with and without kcbp, with MuJoCo's asset cache and kcbp's build cache cold (a first compile) and
+// warm (compiling the scene again); compile_ms in the table is kcbp's first build with MuJoCo's
+// cache warm. Prints one table and the
 // ratios the issue targets. set_change% is how often the contacts between objects (not the
 // floor's) changed from one step to the next after the timed steps: a resting scene's should be 0.
 // rest_us times the same number of steps again once every scene is at rest (from 5 s on; not with
@@ -96,15 +98,16 @@ void EvictKcbpBuildCache() {
   if (m) DataPtr(mj_makeData(m.get()));
 }
 
-// Compile time with MuJoCo's asset cache emptied first: what a program pays the first time it loads
-// the scene (mesh files read and their hulls computed), beside the warm figures above.
-double ColdCompileMs(const std::string& path, Variant variant) {
-  // The median of five (a single cold compile varied by 20% from run to run here), each with
-  // MuJoCo's asset cache emptied and kcbp's build cache holding another model.
+// Compile time with both caches emptied first (cold): what a program pays the first time it loads
+// the scene (mesh files read, their hulls and BVHs computed); or with both warm: what compiling the
+// scene again after another (MuJoCo reuses its meshes and hulls, kcbp its mesh BVHs).
+double CompileMs(const std::string& path, Variant variant, bool cold) {
+  // The median of nine (a single cold compile varied by 20% from run to run here), each with
+  // MuJoCo's asset cache emptied and kcbp's build caches holding another model and no mesh.
   std::vector<double> ms;
-  for (int i = 0; i < 5; ++i) {
-    EvictKcbpBuildCache();
-    mj_clearCache(mj_getCache());
+  for (int i = 0; i < 9; ++i) {
+    EvictKcbpBuildCache();  // warm, too: the scene's meshes come from the mesh cache, not a parked model
+    if (cold) ClearKcbpBuildCache(), mj_clearCache(mj_getCache());
     std::string error;
     double compile_s = 0;
     ModelPtr m = LoadScene(path, variant, &error, &compile_s);
@@ -177,13 +180,15 @@ int main(int argc, char** argv) {
     // that both timed compiles see it warm. kcbp's own build cache stays cold for its first
     // compile (the hull variant has no kcbp instance, so it builds nothing).
     Measure(path, Variant::kHull, false, 0.0, 1);
+    ClearKcbpBuildCache();  // another scene may have built this one's meshes (the mug's three)
     Timing kcbp = Measure(path, Variant::kKcbp, false, s.settle, steps, !quick);
     Timing queried = Measure(path, Variant::kKcbpQueried, false, s.settle, steps, !quick);
     Timing hull = Measure(path, Variant::kHull, false, s.settle, steps, !quick);
     Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5), !quick);
     Timing dec;
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
-    const double cold_kcbp = ColdCompileMs(path, Variant::kKcbp), cold_hull = ColdCompileMs(path, Variant::kHull);
+    const double cold_kcbp = CompileMs(path, Variant::kKcbp, true), cold_hull = CompileMs(path, Variant::kHull, true);
+    const double again_kcbp = CompileMs(path, Variant::kKcbp, false), again_hull = CompileMs(path, Variant::kHull, false);
     auto row = [&](const char* name, const Timing& t) {
       if (t.ok && t.rest_us >= 0 && t.carried >= 0)
         std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11.1f %9.0f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes,
@@ -200,8 +205,8 @@ int main(int argc, char** argv) {
     if (s.decomposition) row("decomposition", dec);
     if (kcbp.ok && hull.ok) {
       std::string r;
-      Append(&r, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull %5.2fx (cold cache %5.2fx: %.1f / %.1f ms)", s.file,
-             kcbp.step_us / hull.step_us, kcbp.compile_ms / hull.compile_ms, cold_kcbp / cold_hull, cold_kcbp, cold_hull);
+      Append(&r, "%-18s step kcbp/hull %6.2fx  compile kcbp/hull: cold %5.2fx (%.1f / %.1f ms), again %5.2fx (%.1f / %.1f ms)", s.file,
+             kcbp.step_us / hull.step_us, cold_kcbp / cold_hull, cold_kcbp, cold_hull, again_kcbp / again_hull, again_kcbp, again_hull);
       if (sdf.ok) Append(&r, "  step sdf/kcbp %6.1fx  compile sdf/kcbp %5.2fx", sdf.step_us / kcbp.step_us, sdf.compile_ms / kcbp.compile_ms);
       if (dec.ok) Append(&r, "  step decomposition/kcbp %5.2fx", dec.step_us / kcbp.step_us);
       if (kcbp.rest_us > 0 && hull.rest_us > 0) {

@@ -147,6 +147,7 @@ ModelPtr LoadXmlString(const std::string& xml, std::string* error) {
 
 }  // namespace kcbp::sim
 
+#include <dlfcn.h>
 #include <mutex>
 
 namespace kcbp::sim {
@@ -164,6 +165,28 @@ std::string PluginPath() {
 void LoadKcbpPlugin() {
   static std::once_flag once;
   std::call_once(once, [] { mj_loadPluginLibrary(PluginPath().c_str()); });
+}
+
+// The loaded library's exports (plugin/kcbp_collision_api.h); RTLD_NOLOAD finds the image that
+// mj_loadPluginLibrary loaded instead of loading (and registering) a second one.
+template <class Fn>
+Fn KcbpExport(const char* symbol) {
+  LoadKcbpPlugin();
+  void* lib = dlopen(PluginPath().c_str(), RTLD_NOW | RTLD_NOLOAD);
+  Fn fn = lib ? reinterpret_cast<Fn>(dlsym(lib, symbol)) : nullptr;
+  if (lib) dlclose(lib);  // drops only the reference taken here
+  return fn;
+}
+
+bool ClearKcbpBuildCache() {
+  auto fn = KcbpExport<void (*)()>("kcbp_clear_build_cache");
+  if (fn) fn();
+  return fn != nullptr;
+}
+
+long long SetKcbpBuildCacheCapacity(size_t bytes) {
+  auto fn = KcbpExport<size_t (*)(size_t)>("kcbp_set_build_cache_capacity");
+  return fn ? static_cast<long long>(fn(bytes)) : -1;
 }
 
 }  // namespace kcbp::sim

@@ -2,6 +2,7 @@
 // as written (kcbp), with every kcbp.collision use removed (MuJoCo's hull collision), and with
 // kcbp's mesh geoms turned into type="sdf" (MuJoCo's own octree SDF collision).
 #pragma once
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -44,4 +45,8 @@ namespace kcbp::sim {
 // $KCBP_PLUGIN_DIR/libkcbp_collision.so (else the build's lib/), loaded once per process.
 std::string PluginPath();
 void LoadKcbpPlugin();
+// kcbp's build cache (plugin/kcbp_collision_api.h), through the loaded plugin library: false /
+// -1 when the library does not export the call. The capacity call returns the capacity before.
+bool ClearKcbpBuildCache();
+long long SetKcbpBuildCacheCapacity(size_t bytes);
 }  // namespace kcbp::sim

@@ -71,7 +71,71 @@ TEST_F(LifecycleTest, ModelsDifferingInAnySettingGetTheirOwnBuild) {
   }
   std::string log = testing::internal::GetCapturedStderr();
   unsetenv("KCBP_VERBOSE");
-  EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), 4) << log;
+  // Four model builds; the BVHs depend on none of those settings, so the last three take the
+  // first's from kcbp's mesh cache.
+  EXPECT_EQ(Count(log, "kcbp.collision: built "), 4) << log;
+  EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), 1) << log;
+  EXPECT_EQ(Count(log, "built 0 mesh BVH(s), 0 triangles"), 3) << log;
+  EXPECT_EQ(Count(log, "; 2 from kcbp's build cache"), 3) << log;
+}
+
+// Verbose compile log of each XML in turn, each model freed before the next.
+std::vector<std::string> CompileLogs(const std::vector<std::string>& xmls) {
+  std::vector<std::string> logs;
+  setenv("KCBP_VERBOSE", "1", 1);
+  for (const std::string& xml : xmls) {
+    testing::internal::CaptureStderr();
+    std::string error;
+    ModelPtr m = LoadXmlString(xml, &error);
+    EXPECT_TRUE(m) << error;
+    m.reset();
+    logs.push_back(testing::internal::GetCapturedStderr());
+  }
+  unsetenv("KCBP_VERBOSE");
+  return logs;
+}
+
+// A model with other geoms but the same meshes and build settings (a scene generator's next
+// scene) takes the BVHs from kcbp's mesh cache, also after other models were compiled between.
+TEST_F(LifecycleTest, AnotherModelWithTheSameMeshesReusesTheirBvhs) {
+  const std::string box = R"(<body pos="-0.4 0 0.1"><freejoint/><geom type="box" size="0.02 0.02 0.02"/></body>)";
+  const auto logs = CompileLogs({TorusBallXml(UniqueK(27)), TorusBallXml(UniqueK(28)), TorusBallXml(UniqueK(27), box),
+                                 TorusBallXml(UniqueK(29) + "<config key=\"leaf\" value=\"6\"/>")});
+  EXPECT_EQ(Count(logs[0], "built 2 mesh BVH(s)"), 1) << logs[0];
+  EXPECT_EQ(Count(logs[1], "built 2 mesh BVH(s)"), 1) << logs[1];  // another k: other BVHs
+  EXPECT_EQ(Count(logs[2], "built 0 mesh BVH(s), 0 triangles"), 1) << logs[2];
+  EXPECT_EQ(Count(logs[2], "; 2 from kcbp's build cache"), 1) << logs[2];
+  EXPECT_EQ(Count(logs[3], "built 2 mesh BVH(s)"), 1) << logs[3];  // another leaf size
+  // The model that reused the BVHs steps as one that built its own.
+  std::string error;
+  kcbp::sim::ClearKcbpBuildCache();
+  ModelPtr fresh = LoadXmlString(TorusBallXml(UniqueK(27), box), &error);
+  ASSERT_TRUE(fresh) << error;
+  DataPtr d_fresh(mj_makeData(fresh.get()));
+  const auto built = Trajectory(fresh.get(), d_fresh.get(), 200);
+  d_fresh.reset();
+  ModelPtr again = LoadXmlString(TorusBallXml(UniqueK(27), box), &error);
+  ASSERT_TRUE(again) << error;
+  DataPtr d_again(mj_makeData(again.get()));
+  EXPECT_TRUE(BitIdentical(built, Trajectory(again.get(), d_again.get(), 200)));
+}
+
+// kcbp_clear_build_cache and kcbp_set_build_cache_capacity (plugin/kcbp_collision_api.h): after
+// either, a model compiled again builds its BVHs again.
+TEST_F(LifecycleTest, ClearingOrZeroingTheBuildCacheBuildsAgain) {
+  const std::string other = TorusBallXml(UniqueK(30));  // compiled between: evicts the parked model build
+  ASSERT_TRUE(ClearKcbpBuildCache()) << "the plugin exports no kcbp_clear_build_cache";
+  auto logs = CompileLogs({TorusBallXml(UniqueK(31)), other, TorusBallXml(UniqueK(31))});
+  EXPECT_EQ(Count(logs[2], "; 2 from kcbp's build cache"), 1) << logs[2];
+  ClearKcbpBuildCache();
+  logs = CompileLogs({TorusBallXml(UniqueK(31))});
+  EXPECT_EQ(Count(logs[0], "built 2 mesh BVH(s)"), 1) << logs[0];
+  const long long before = SetKcbpBuildCacheCapacity(0);
+  ASSERT_GE(before, 0) << "the plugin exports no kcbp_set_build_cache_capacity";
+  logs = CompileLogs({other, TorusBallXml(UniqueK(31)), other, TorusBallXml(UniqueK(31))});
+  EXPECT_EQ(SetKcbpBuildCacheCapacity(static_cast<size_t>(before)), 0);
+  EXPECT_EQ(Count(logs[1], "built 2 mesh BVH(s)"), 1) << logs[1];
+  EXPECT_EQ(Count(logs[3], "built 2 mesh BVH(s)"), 1) << logs[3];
 }
 
 TEST_F(LifecycleTest, BuildIsFreedOnceTheNextModelIsReleased) {
@@ -98,7 +162,7 @@ TEST_F(LifecycleTest, BuildIsFreedOnceTheNextModelIsReleased) {
   unsetenv("KCBP_VERBOSE");
   // A's build outlives its last mjData only until B's is released (the compile-to-first-mjData bridge).
   EXPECT_EQ(Count(after_a, "freed"), 0) << after_a;
-  EXPECT_EQ(Count(after_b, "freed 2 mesh BVH(s)"), 1) << after_b;
+  EXPECT_EQ(Count(after_b, "freed a model build of 2 mesh BVH(s)"), 1) << after_b;
 }
 
 TEST_F(LifecycleTest, CopyDataContinuesIdentically) {

@@ -41,12 +41,13 @@ int Count(const std::string& text, const std::string& what) {
 }
 
 // Two builtin meshes, both kcbp; `k` differs between consecutive cycles so that every compile
-// builds its BVHs and every free releases them (the cache keeps only the last released build).
-std::string SmallModel(int k, int torus = 12, int sphere = 1) {
+// builds its BVHs and every free releases them (the model cache keeps only the last released
+// build, and the tests that count builds turn the mesh cache off).
+std::string SmallModel(int k, int torus = 12, int sphere = 1, int grid = 10) {
   return R"(<mujoco>
   <option timestep="0.002"/>
   <extension><plugin plugin="kcbp.collision"><instance name="kcbp"><config key="k" value=")" +
-         std::to_string(k) + R"("/></instance></plugin></extension>
+         std::to_string(k) + R"("/><config key="grid" value=")" + std::to_string(grid) + R"("/></instance></plugin></extension>
   <asset>
     <mesh name="base" builtin="supertorus" params=")" + std::to_string(torus) + R"( 0.4 1 1" scale="0.1 0.1 0.1"/>
     <mesh name="ball" builtin="sphere" params=")" + std::to_string(sphere) + R"(" scale="0.05 0.05 0.05"/>
@@ -58,7 +59,15 @@ std::string SmallModel(int k, int torus = 12, int sphere = 1) {
 </mujoco>)";
 }
 
+// kcbp's mesh cache off for a test's span, restored after.
+struct NoMeshCache {
+  long long before = SetKcbpBuildCacheCapacity(0);
+  ~NoMeshCache() { SetKcbpBuildCacheCapacity(static_cast<size_t>(before)); }
+};
+
 TEST_F(MemoryTest, CompileStepFreeCyclesDoNotGrow) {
+  NoMeshCache no_cache;
+  ASSERT_GE(no_cache.before, 0) << "the plugin exports no kcbp_set_build_cache_capacity";
   const std::string xml[2] = {SmallModel(22), SmallModel(23)};
   double after_warmup = 0;
   int contacts = 0;
@@ -82,7 +91,7 @@ TEST_F(MemoryTest, CompileStepFreeCyclesDoNotGrow) {
   ASSERT_GT(after_warmup, 0);
   // Every cycle built and freed its two BVHs: the path under test really ran 1000 times.
   EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), kCycles);
-  EXPECT_GE(Count(log, "freed 2 mesh BVH(s)"), kCycles - 1);
+  EXPECT_GE(Count(log, "freed a model build of 2 mesh BVH(s)"), kCycles - 1);
   EXPECT_EQ(contacts, kCycles);  // the ball rests on the torus by step 60: kcbp answered every run
   EXPECT_LT(end - after_warmup, kBoundMb) << "resident " << after_warmup << " MB after " << kWarmup << " cycles, " << end
                                           << " MB after " << kCycles;
@@ -100,6 +109,31 @@ TEST_F(MemoryTest, MakeDataStepFreeOnOneModelDoesNotGrow) {
     if (i + 1 == kWarmup) after_warmup = ResidentMb();
   }
   const double end = ResidentMb();
+  EXPECT_LT(end - after_warmup, kBoundMb) << after_warmup << " MB -> " << end << " MB";
+}
+
+// Models whose meshes differ every cycle (grid does: each is a new entry of kcbp's mesh cache) stay
+// within the cache's capacity: released BVHs beyond it are dropped, oldest first.
+TEST_F(MemoryTest, ManyDistinctMeshesStayWithinTheMeshCacheCapacity) {
+  const long long before = SetKcbpBuildCacheCapacity(size_t(1) << 20);
+  ASSERT_GE(before, 0) << "the plugin exports no kcbp_set_build_cache_capacity";
+  double after_warmup = 0;
+  setenv("KCBP_VERBOSE", "1", 1);
+  testing::internal::CaptureStderr();
+  // About 220 KB of BVHs a model: all kept, resident memory grew by 55 MB over 250 cycles here.
+  constexpr int kDistinct = 200;
+  for (int i = 0; i < kDistinct; ++i) {
+    std::string error;
+    ModelPtr m = LoadXmlString(SmallModel(26, 16, 2, 11 + i), &error);
+    ASSERT_TRUE(m) << "cycle " << i << ": " << error;
+    m.reset();
+    if (i + 1 == kWarmup) after_warmup = ResidentMb();
+  }
+  const double end = ResidentMb();
+  const std::string log = testing::internal::GetCapturedStderr();
+  unsetenv("KCBP_VERBOSE");
+  SetKcbpBuildCacheCapacity(static_cast<size_t>(before));
+  EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), kDistinct);
   EXPECT_LT(end - after_warmup, kBoundMb) << after_warmup << " MB -> " << end << " MB";
 }
 

@@ -9,6 +9,7 @@
     memory = kcbp.ContactMemory()            # one per pair: a resting contact keeps its contact set
     c = kcbp.collide(mesh, pose_a, mesh, pose_b, cache=cache, memory=memory)
     kcbp.load_plugin()                       # registers kcbp.collision with mujoco, once
+    kcbp.clear_build_cache()                 # the plugin's mesh BVHs kept for later compiles
 
 Arrays: points/vertices (N, 3) float64 (other float dtypes convert), faces (T, 3) integers. A wrong
 shape raises TypeError, a bad value (NaN, an index out of range, a bad option) ValueError.
@@ -16,7 +17,8 @@ shape raises TypeError, a bad value (NaN, an index out of range, a bad option) V
 from ._ext import (Cache, ContactMemory, Contacts, Mesh, Polytope, Primitive, backends, build, build_equal_area,
                    build_kdop, exact_hull, read_mesh)
 from .collide import collide, collide_plane, pose
-from .plugin import PluginNotBuiltError, load_plugin, plugin_path
+from .plugin import PluginNotBuiltError, clear_build_cache, load_plugin, plugin_path, set_build_cache_capacity
 
 __all__ = ["Cache", "ContactMemory", "Contacts", "Mesh", "Polytope", "Primitive", "backends", "build", "build_equal_area", "build_kdop",
-           "exact_hull", "read_mesh", "collide", "collide_plane", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError"]
+           "exact_hull", "read_mesh", "collide", "collide_plane", "pose", "load_plugin", "plugin_path", "PluginNotBuiltError",
+           "clear_build_cache", "set_build_cache_capacity"]

@@ -84,3 +84,45 @@ def load_plugin(path=None):
             raise RuntimeError(f"{lib} loaded but registered no plugin named {PLUGIN_NAME}")
         _loaded_path = lib
         return lib
+
+
+def _library():
+    """The kcbp.collision image in this process, loading the plugin first if need be. Found through
+    /proc/self/maps when another party loaded it, and opened with RTLD_NOLOAD: a second load of
+    the library would register the plugin again, which ends the process."""
+    import ctypes
+    load_plugin()
+    path = _loaded_path
+    if not path:
+        with open("/proc/self/maps") as maps:
+            for line in maps:
+                fields = line.split(None, 5)
+                if len(fields) == 6 and fields[5].rstrip("\n").endswith("/" + LIBRARY):
+                    path = fields[5].rstrip("\n")
+                    break
+    if not path:
+        raise RuntimeError(f"{PLUGIN_NAME} is registered but no {LIBRARY} is mapped in this process (linked statically?)")
+    try:
+        lib = ctypes.CDLL(path, mode=os.RTLD_NOLOAD | os.RTLD_NOW)
+        lib.kcbp_set_build_cache_capacity.restype = ctypes.c_size_t
+        lib.kcbp_set_build_cache_capacity.argtypes = [ctypes.c_size_t]
+        lib.kcbp_clear_build_cache.restype = None
+        lib.kcbp_clear_build_cache.argtypes = []
+    except (OSError, AttributeError) as e:
+        raise RuntimeError(f"{path}: no kcbp build cache calls in the loaded plugin library ({e})") from e
+    return lib
+
+
+def clear_build_cache():
+    """Forgets the mesh BVHs kcbp keeps for models compiled later (and the last released model
+    build), as mujoco's asset cache is cleared: the next compile builds afresh. BVHs that live
+    models use stay with them."""
+    _library().kcbp_clear_build_cache()
+
+
+def set_build_cache_capacity(nbytes):
+    """Bounds the bytes of cached mesh BVHs that no live model uses (default 256 MiB; 0 keeps none)
+    and returns the bound before. Raises ValueError for a negative or non-integer bound."""
+    if isinstance(nbytes, bool) or not isinstance(nbytes, int) or nbytes < 0:
+        raise ValueError(f"set_build_cache_capacity: nbytes must be a non-negative integer, got {nbytes!r}")
+    return int(_library().kcbp_set_build_cache_capacity(nbytes))

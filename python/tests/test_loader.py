@@ -67,3 +67,48 @@ def test_missing_plugin_is_a_clear_error(tmp_path):
     rc, out = run(code, missing)
     assert rc == 0 and f"ERR {kcbp.plugin.LIBRARY} not found (looked in: {missing})" in out and "make build" in out, out
     assert "ERR2" in out, out
+
+
+def test_build_cache_is_reused_cleared_and_bounded_from_python(plugin_loaded):
+    # In a subprocess: the verbose log is the plugin's stderr, and the capacity is process-wide.
+    def scene(k):
+        return ('<mujoco><extension><plugin plugin="kcbp.collision"><instance name="k">'
+                f'<config key="k" value="{k}"/></instance></plugin></extension>'
+                '<asset><mesh name="m" builtin="sphere" params="2"/><mesh name="t" builtin="supertorus" params="16 0.4 1 1"/></asset>'
+                '<worldbody><geom type="mesh" mesh="m"><plugin instance="k"/></geom>'
+                '<geom type="mesh" mesh="t" pos="1 0 0"><plugin instance="k"/></geom></worldbody></mujoco>')
+    code = f"""
+import mujoco, kcbp, sys
+def compile(xml, tag):
+    mujoco.MjModel.from_xml_string(xml)
+    sys.stderr.flush(); print(tag, file=sys.stderr, flush=True)
+kcbp.load_plugin()
+compile({scene(35)!r}, 'A'); compile({scene(36)!r}, 'B'); compile({scene(35)!r}, 'A_again')
+kcbp.clear_build_cache(); compile({scene(35)!r}, 'A_cleared')
+before = kcbp.set_build_cache_capacity(0)
+assert before == 256 << 20, before
+compile({scene(36)!r}, 'B0'); compile({scene(35)!r}, 'A0'); compile({scene(36)!r}, 'B0_again'); compile({scene(35)!r}, 'A0_again')
+assert kcbp.set_build_cache_capacity(before) == 0
+for bad in (-1, 1.5, True, "1"):
+    try:
+        kcbp.set_build_cache_capacity(bad)
+    except ValueError as e:
+        assert "nbytes" in str(e)
+    else:
+        raise AssertionError(bad)
+print('OK')
+"""
+    rc, out = run(code, kcbp.plugin_path(), KCBP_VERBOSE="1")
+    assert rc == 0 and "OK" in out, out
+    # Each compile's log lines come before its tag on stderr.
+    logs, current = {}, []
+    for line in out.splitlines():
+        if line.startswith("kcbp.collision: built"):
+            current.append(line)
+        elif line in ("A", "B", "A_again", "A_cleared", "B0", "A0", "B0_again", "A0_again"):
+            logs[line] = " ".join(current)
+            current = []
+    assert "built 2 mesh BVH(s)" in logs["A"] and "built 2 mesh BVH(s)" in logs["B"], out
+    assert "built 0 mesh BVH(s)" in logs["A_again"] and "2 from kcbp's build cache" in logs["A_again"], out
+    assert "built 2 mesh BVH(s)" in logs["A_cleared"], out
+    assert "built 2 mesh BVH(s)" in logs["A0_again"], out  # capacity 0: nothing kept once B0 was compiled between

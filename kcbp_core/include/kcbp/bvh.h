@@ -62,6 +62,13 @@ class MeshBvh {
   BvhStats stats;
 
   int k() const { return static_cast<int>(normals.size()); }
+  // Heap bytes held (every array above, at capacity): what caching this BVH costs.
+  size_t heap_bytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return name.capacity() + bytes(vertices) + bytes(triangles) + bytes(triangle_normals) + bytes(triangle_cross) + bytes(weld) +
+           bytes(adj_begin) + bytes(adj) + bytes(normals) + bytes(normals_f) + bytes(nodes) + bytes(offsets) + bytes(node_vertices) +
+           bytes(leaf_triangles) + bytes(parent) + bytes(leaf_of_triangle);
+  }
   const float* node_offsets(uint32_t node) const { return &offsets[size_t(node) * normals.size()]; }
 };
 
