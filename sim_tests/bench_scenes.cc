@@ -101,21 +101,27 @@ void EvictKcbpBuildCache() {
 // Compile time with both caches emptied first (cold): what a program pays the first time it loads
 // the scene (mesh files read, their hulls and BVHs computed); or with both warm: what compiling the
 // scene again after another (MuJoCo reuses its meshes and hulls, kcbp its mesh BVHs).
-double CompileMs(const std::string& path, Variant variant, bool cold) {
-  // The median of nine (a single cold compile varied by 20% from run to run here), each with
+struct CompilePair {
+  double kcbp_ms = -1, hull_ms = -1;
+};
+CompilePair CompileMs(const std::string& path, bool cold) {
+  // Medians of nine, kcbp and hull compiles taking turns, so that both see the same load (a single
+  // cold compile varied by 20% from run to run here, and by more across a minute). Each with
   // MuJoCo's asset cache emptied and kcbp's build caches holding another model and no mesh.
-  std::vector<double> ms;
+  std::vector<double> ms[2];
   for (int i = 0; i < 9; ++i) {
-    EvictKcbpBuildCache();  // warm, too: the scene's meshes come from the mesh cache, not a parked model
-    if (cold) ClearKcbpBuildCache(), mj_clearCache(mj_getCache());
-    std::string error;
-    double compile_s = 0;
-    ModelPtr m = LoadScene(path, variant, &error, &compile_s);
-    if (!m) return -1.0;
-    ms.push_back(1e3 * compile_s);
+    for (int v = 0; v < 2; ++v) {
+      EvictKcbpBuildCache();  // warm, too: the scene's meshes come from the mesh cache, not a parked model
+      if (cold) ClearKcbpBuildCache(), mj_clearCache(mj_getCache());
+      std::string error;
+      double compile_s = 0;
+      ModelPtr m = LoadScene(path, v == 0 ? Variant::kKcbp : Variant::kHull, &error, &compile_s);
+      if (!m) return {};
+      ms[v].push_back(1e3 * compile_s);
+    }
   }
-  std::sort(ms.begin(), ms.end());
-  return ms[ms.size() / 2];
+  for (auto& v : ms) std::sort(v.begin(), v.end());
+  return {ms[0][ms[0].size() / 2], ms[1][ms[1].size() / 2]};
 }
 
 // printf onto the end of *out.
@@ -187,8 +193,8 @@ int main(int argc, char** argv) {
     Timing sdf = Measure(path, Variant::kSdf, false, s.settle, quick ? 5 : std::max(20, steps / 5), !quick);
     Timing dec;
     if (s.decomposition) dec = Measure(ScenePath(s.decomposition), Variant::kKcbp, true, s.settle, steps);
-    const double cold_kcbp = CompileMs(path, Variant::kKcbp, true), cold_hull = CompileMs(path, Variant::kHull, true);
-    const double again_kcbp = CompileMs(path, Variant::kKcbp, false), again_hull = CompileMs(path, Variant::kHull, false);
+    const CompilePair cold = CompileMs(path, true), again = CompileMs(path, false);
+    const double cold_kcbp = cold.kcbp_ms, cold_hull = cold.hull_ms, again_kcbp = again.kcbp_ms, again_hull = again.hull_ms;
     auto row = [&](const char* name, const Timing& t) {
       if (t.ok && t.rest_us >= 0 && t.carried >= 0)
         std::printf("%-18s %-14s %11.1f %11.1f %6d %12.0f %11.1f %9.0f\n", s.file, name, t.compile_ms, t.step_us, t.ncon, t.set_changes,
