@@ -237,14 +237,16 @@ std::shared_ptr<const ModelBuild> Build(const mjModel* m, int slot, Plan&& plan,
       continue;
     }
     std::string key = MeshBvhCache::Key(m, m->geom_dataid[g], c.BuildKey());
-    if (const MeshBvhCache::Built* cached = cache.Find(key)) {
-      build->geom_bvh[g] = built[id] = cached->bvh;
-      build->geom_convex[g] = mesh_convex[m->geom_dataid[g]] = cached->convex;
-      ReportOrientation(m, g, bvh_stats(*cached->bvh), cached->bvh->triangles.size());
-      build->meshes_reused += 1;
-      continue;
-    }
     try {
+      // A hit skips the build but not the size limit, which the environment may have lowered since.
+      const MeshBvhCache::Built* cached = cache.Find(key);
+      if (cached && cached->bvh->triangles.size() <= max_mesh_triangles()) {
+        build->geom_bvh[g] = built[id] = cached->bvh;
+        build->geom_convex[g] = mesh_convex[m->geom_dataid[g]] = cached->convex;
+        ReportOrientation(m, g, bvh_stats(*cached->bvh), cached->bvh->triangles.size());
+        build->meshes_reused += 1;
+        continue;
+      }
       TriMesh tri = MeshOfGeom(m, g);
       check_mesh_limits(tri, tri.name);
       auto convex = mesh_convex.find(m->geom_dataid[g]);

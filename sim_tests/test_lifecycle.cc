@@ -138,6 +138,23 @@ TEST_F(LifecycleTest, ClearingOrZeroingTheBuildCacheBuildsAgain) {
   EXPECT_EQ(Count(logs[3], "built 2 mesh BVH(s)"), 1) << logs[3];
 }
 
+// A cached BVH still answers to KCBP_MAX_MESH_TRIANGLES: whether a model compiles does not
+// depend on what was compiled before it.
+TEST_F(LifecycleTest, AMeshFromTheBuildCacheStillMeetsTheSizeLimit) {
+  std::string error;
+  ASSERT_TRUE(LoadXmlString(TorusBallXml(UniqueK(32)), &error)) << error;   // cached: torus 2048, ball 320 triangles
+  ASSERT_TRUE(LoadXmlString(TorusBallXml(UniqueK(33)), &error)) << error;   // evicts the parked model build
+  auto saved = mju_user_warning;
+  mju_user_warning = [](const char*) {};  // the plugin reports the failure as a warning, then init fails
+  setenv("KCBP_MAX_MESH_TRIANGLES", "1000", 1);
+  ModelPtr limited = LoadXmlString(TorusBallXml(UniqueK(32)), &error);
+  unsetenv("KCBP_MAX_MESH_TRIANGLES");
+  mju_user_warning = saved;
+  EXPECT_FALSE(limited);
+  EXPECT_NE(error.find("more than kcbp's limit of 1000"), std::string::npos) << error;
+  EXPECT_TRUE(LoadXmlString(TorusBallXml(UniqueK(32)), &error)) << error;  // and from the cache again without the limit
+}
+
 TEST_F(LifecycleTest, BuildIsFreedOnceTheNextModelIsReleased) {
   std::string error;
   {

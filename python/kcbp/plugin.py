@@ -123,6 +123,11 @@ def clear_build_cache():
 def set_build_cache_capacity(nbytes):
     """Bounds the bytes of cached mesh BVHs that no live model uses (default 256 MiB; 0 keeps none)
     and returns the bound before. Raises ValueError for a negative or non-integer bound."""
-    if isinstance(nbytes, bool) or not isinstance(nbytes, int) or nbytes < 0:
-        raise ValueError(f"set_build_cache_capacity: nbytes must be a non-negative integer, got {nbytes!r}")
-    return int(_library().kcbp_set_build_cache_capacity(nbytes))
+    import operator
+    try:
+        n = operator.index(nbytes)  # ints and numpy integers, not floats
+    except TypeError:
+        n = None
+    if isinstance(nbytes, bool) or n is None or not 0 <= n < 2**64:
+        raise ValueError(f"set_build_cache_capacity: nbytes must be an integer in [0, 2**64), got {nbytes!r}")
+    return int(_library().kcbp_set_build_cache_capacity(n))

@@ -79,6 +79,7 @@ def test_build_cache_is_reused_cleared_and_bounded_from_python(plugin_loaded):
                 '<geom type="mesh" mesh="t" pos="1 0 0"><plugin instance="k"/></geom></worldbody></mujoco>')
     code = f"""
 import mujoco, kcbp, sys
+import numpy as np
 def compile(xml, tag):
     mujoco.MjModel.from_xml_string(xml)
     sys.stderr.flush(); print(tag, file=sys.stderr, flush=True)
@@ -89,7 +90,8 @@ before = kcbp.set_build_cache_capacity(0)
 assert before == 256 << 20, before
 compile({scene(36)!r}, 'B0'); compile({scene(35)!r}, 'A0'); compile({scene(36)!r}, 'B0_again'); compile({scene(35)!r}, 'A0_again')
 assert kcbp.set_build_cache_capacity(before) == 0
-for bad in (-1, 1.5, True, "1"):
+assert kcbp.set_build_cache_capacity(np.int64(before)) == before  # numpy integers are integers
+for bad in (-1, 1.5, True, "1", 2**64):
     try:
         kcbp.set_build_cache_capacity(bad)
     except ValueError as e:
