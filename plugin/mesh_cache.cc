@@ -36,13 +36,6 @@ void MeshBvhCache::Insert(std::string key, Built built) {
   Trim();
 }
 
-size_t MeshBvhCache::ReleasedBytes() const {
-  size_t bytes = 0;
-  for (const auto& [key, e] : entries_)
-    if (Released(e)) bytes += e.bytes;
-  return bytes;
-}
-
 void MeshBvhCache::Trim() {
   std::vector<std::pair<uint64_t, decltype(entries_)::iterator>> released;
   size_t bytes = 0;

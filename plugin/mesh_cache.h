@@ -43,8 +43,6 @@ class MeshBvhCache {
   void Clear();
   void SetCapacity(size_t bytes);
   size_t capacity() const { return capacity_; }
-  // Bytes of the entries that no model uses any more (what the capacity bounds).
-  size_t ReleasedBytes() const;
 
  private:
   struct Entry {

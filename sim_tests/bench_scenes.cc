@@ -1,10 +1,10 @@
 // Step time per scene with kcbp, with MuJoCo's hull collision, with MuJoCo's octree SDF
 // (type="sdf") and, where object_sim ships one, with the convex decomposition; and compile time
-// with and without kcbp, with MuJoCo's asset cache and kcbp's build cache cold (a first compile) and
-// warm (compiling the scene again); compile_ms in the table is kcbp's first build with MuJoCo's
-// cache warm. Prints one table and the
-// ratios the issue targets. set_change% is how often the contacts between objects (not the
-// floor's) changed from one step to the next after the timed steps: a resting scene's should be 0.
+// with and without kcbp, with MuJoCo's asset cache and kcbp's build cache cold (a first compile)
+// and warm (compiling the scene again); compile_ms in the table is kcbp's first build with
+// MuJoCo's cache warm. Prints one table and the ratios the issue targets. set_change% is how
+// often the contacts between objects (not the floor's) changed from one step to the next after the
+// timed steps: a resting scene's should be 0.
 // rest_us times the same number of steps again once every scene is at rest (from 5 s on; not with
 // --quick), where the first timing may still catch an object rocking into place; carried% is, in as
 // many untimed steps after that, the share of kcbp pairs in contact whose contacts persistence
@@ -106,7 +106,7 @@ struct CompilePair {
 };
 CompilePair CompileMs(const std::string& path, bool cold) {
   // Medians of nine, kcbp and hull compiles taking turns, so that both see the same load (a single
-  // cold compile varied by 20% from run to run here, and by more across a minute). Each with
+  // cold compile varied by 20% from run to run here, and by more across a minute). Cold ones with
   // MuJoCo's asset cache emptied and kcbp's build caches holding another model and no mesh.
   std::vector<double> ms[2];
   for (int i = 0; i < 9; ++i) {
