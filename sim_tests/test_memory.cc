@@ -59,14 +59,17 @@ std::string SmallModel(int k, int torus = 12, int sphere = 1, int grid = 10) {
 </mujoco>)";
 }
 
-// kcbp's mesh cache off for a test's span, restored after.
-struct NoMeshCache {
-  long long before = SetKcbpBuildCacheCapacity(0);
-  ~NoMeshCache() { SetKcbpBuildCacheCapacity(static_cast<size_t>(before)); }
+// kcbp's mesh cache capacity for a test's span, restored after (also when an assertion returns).
+struct MeshCacheCapacity {
+  explicit MeshCacheCapacity(size_t bytes) : before(SetKcbpBuildCacheCapacity(bytes)) {}
+  ~MeshCacheCapacity() {
+    if (before >= 0) SetKcbpBuildCacheCapacity(static_cast<size_t>(before));
+  }
+  long long before;  // -1: the plugin exports no kcbp_set_build_cache_capacity
 };
 
 TEST_F(MemoryTest, CompileStepFreeCyclesDoNotGrow) {
-  NoMeshCache no_cache;
+  MeshCacheCapacity no_cache(0);
   ASSERT_GE(no_cache.before, 0) << "the plugin exports no kcbp_set_build_cache_capacity";
   const std::string xml[2] = {SmallModel(22), SmallModel(23)};
   double after_warmup = 0;
@@ -115,8 +118,8 @@ TEST_F(MemoryTest, MakeDataStepFreeOnOneModelDoesNotGrow) {
 // Models whose meshes differ every cycle (grid does: each is a new entry of kcbp's mesh cache) stay
 // within the cache's capacity: released BVHs beyond it are dropped, oldest first.
 TEST_F(MemoryTest, ManyDistinctMeshesStayWithinTheMeshCacheCapacity) {
-  const long long before = SetKcbpBuildCacheCapacity(size_t(1) << 20);
-  ASSERT_GE(before, 0) << "the plugin exports no kcbp_set_build_cache_capacity";
+  MeshCacheCapacity one_mib(size_t(1) << 20);
+  ASSERT_GE(one_mib.before, 0) << "the plugin exports no kcbp_set_build_cache_capacity";
   double after_warmup = 0;
   setenv("KCBP_VERBOSE", "1", 1);
   testing::internal::CaptureStderr();
@@ -132,7 +135,6 @@ TEST_F(MemoryTest, ManyDistinctMeshesStayWithinTheMeshCacheCapacity) {
   const double end = ResidentMb();
   const std::string log = testing::internal::GetCapturedStderr();
   unsetenv("KCBP_VERBOSE");
-  SetKcbpBuildCacheCapacity(static_cast<size_t>(before));
   EXPECT_EQ(Count(log, "built 2 mesh BVH(s)"), kDistinct);
   EXPECT_LT(end - after_warmup, kBoundMb) << after_warmup << " MB -> " << end << " MB";
 }
