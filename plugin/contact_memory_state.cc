@@ -54,6 +54,10 @@ void WritePose(const glm::dmat3& rotation, const glm::dvec3& translation, bool a
   for (int i = 0; i < 3; ++i) at[9 + i] = in_lower[i], at[12 + i] = in_higher[i];
 }
 
+// A stored index (triangle or vertex, -1 for none) back as an int32: -1 for anything that is not
+// one (plugin_state is the user's to set, and a NaN or a huge value cast to int is undefined).
+int32_t ReadIndex(mjtNum x) { return x >= -1 && x < 2147483647.0 ? static_cast<int32_t>(x) : -1; }
+
 }  // namespace
 
 std::vector<uint64_t> MemoryPairs(const mjModel* m, int instance) {
@@ -96,10 +100,10 @@ int MemorySlot(const std::vector<uint64_t>& pairs, int ngeom, int g1, int g2) {
 }
 
 void ReadMemory(const mjtNum* slot, bool a_is_lower, ContactMemory* memory) {
-  memory->count = std::clamp(static_cast<int>(slot[0]), 0, ContactMemory::kMax);
+  memory->count = std::clamp(ReadIndex(slot[0]), 0, ContactMemory::kMax);
   memory->posed = slot[1] != 0;
   memory->margin = slot[2];
-  memory->max_contacts = static_cast<int>(slot[3]);
+  memory->max_contacts = ReadIndex(slot[3]);  // -1 for a bad value: never a query's cap, so no persistence
   ReadPose(slot + 4, a_is_lower, &memory->rotation, &memory->translation);
   ReadPose(slot + 19, a_is_lower, &memory->last_rotation, &memory->last_translation);
   for (int k = 0; k < memory->count; ++k) {
@@ -110,9 +114,12 @@ void ReadMemory(const mjtNum* slot, bool a_is_lower, ContactMemory* memory) {
     // From the lower's frame, lower to higher, to A's frame, A to B.
     memory->normal[k] = a_is_lower ? n_lower : -(memory->rotation * n_lower);
     memory->dist[k] = e[9];
-    const int32_t tri_lower = static_cast<int32_t>(e[10]), tri_higher = static_cast<int32_t>(e[11]);
+    const int32_t tri_lower = ReadIndex(e[10]), tri_higher = ReadIndex(e[11]);
     memory->tri_a[k] = a_is_lower ? tri_lower : tri_higher;
     memory->tri_b[k] = a_is_lower ? tri_higher : tri_lower;
+    const int32_t vert_lower = ReadIndex(e[12]), vert_higher = ReadIndex(e[13]);
+    memory->vert_a[k] = a_is_lower ? vert_lower : vert_higher;
+    memory->vert_b[k] = a_is_lower ? vert_higher : vert_lower;
   }
 }
 
@@ -137,6 +144,8 @@ void WriteMemory(const ContactMemory& memory, bool a_is_lower, mjtNum* slot) {
     e[9] = memory.dist[k];
     e[10] = a_is_lower ? memory.tri_a[k] : memory.tri_b[k];
     e[11] = a_is_lower ? memory.tri_b[k] : memory.tri_a[k];
+    e[12] = a_is_lower ? memory.vert_a[k] : memory.vert_b[k];
+    e[13] = a_is_lower ? memory.vert_b[k] : memory.vert_a[k];
   }
 }
 

@@ -24,9 +24,10 @@ namespace kcbp::plugin {
 // geom's pose in the lower's frame then and at the pair's last query (15 numbers each: rotation
 // column by column, then the translation both ways, contact_memory_state.cc), and per contact its point in the lower's frame and in the
 // higher's, its normal in the lower's frame from lower to higher, its distance, and its
-// triangles of the lower and the higher geom (kcbp::ContactMemory, persistence included).
+// triangles of the lower and the higher geom, then its vertices of the lower and the higher geom
+// (Contact::vert_a, vert_b) (kcbp::ContactMemory, persistence included).
 inline constexpr int kMemoryHeader = 34;
-inline constexpr int kMemoryPerContact = 12;
+inline constexpr int kMemoryPerContact = 14;
 inline constexpr int kMemorySlotSize = kMemoryHeader + kMemoryPerContact * ContactMemory::kMax;
 // Pairs with a memory per instance: beyond these (in geom order), pairs reduce afresh every step.
 inline constexpr size_t kMaxMemoryPairs = 4096;

@@ -25,7 +25,7 @@ bool ContactSetChanged(const ContactPoints& before, const ContactPoints& now);
 // contact count, flags, the pose the contacts were found at, the pose at the last query, then the
 // contacts). A step that carried a pair's contacts (persistence) leaves the found-at pose as it
 // was and moves the last pose.
-inline constexpr int kSlotFoundAt = 4, kSlotLast = 19, kSlotHeader = 34, kSlotSize = kSlotHeader + 12 * 8;
+inline constexpr int kSlotFoundAt = 4, kSlotLast = 19, kSlotHeader = 34, kSlotSize = kSlotHeader + 14 * 8;
 
 // Of the pairs of plugin instance 0 holding contacts now, how many carried them into this step
 // (`before`: plugin_state before the step).

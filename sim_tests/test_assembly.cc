@@ -145,6 +145,33 @@ TEST_F(AssemblyTest, HullStacksBowlsRimOnRim) {
   EXPECT_GT(std::max(rise[0], rise[1]), 0.0766 / 2);
 }
 
+// Nested, the bowls come to rest: from 6 s to 10 s their mean kinetic energy stays under 5e-8 J
+// and the last second holds no more energy than the sixth (within 1e-4 J: 50 um of height for one
+// 0.2 kg bowl). Measured (gcc): a mean kinetic energy of 1.3e-8 J and a change of -2.5e-5 J with
+// the contact memory's kept vertices and normals (mesh_contacts.cc); 1.5e-7 J and +3.3e-4 J
+// before, when the upper bowl rocked on a vertex 0.9 mm deep that its contacts counted at some
+// steps only, and the stack crept upwards.
+TEST_F(AssemblyTest, NestedBowlsComeToRest) {
+  ModelPtr m = Scene("bowl_stack.xml");
+  ASSERT_TRUE(m);
+  m->opt.enableflags |= mjENBL_ENERGY;
+  DataPtr d(mj_makeData(m.get()));
+  double kinetic = 0, sixth = 0, last = 0;
+  int n_kinetic = 0, n_sixth = 0, n_last = 0;
+  while (d->time < 10.0) {
+    mj_step(m.get(), d.get());
+    const double energy = d->energy[0] + d->energy[1];
+    if (d->time >= 5.0 && d->time < 6.0) sixth += energy, ++n_sixth;
+    if (d->time >= 9.0) last += energy, ++n_last;
+    if (d->time >= 6.0) kinetic += d->energy[1], ++n_kinetic;
+  }
+  ASSERT_GT(n_sixth, 0);
+  ASSERT_GT(n_last, 0);
+  ASSERT_GT(n_kinetic, 0);
+  EXPECT_LT(kinetic / n_kinetic, 5e-8);
+  EXPECT_LT(last / n_last - sixth / n_sixth, 1e-4);
+}
+
 // The usual workaround, object_sim's 12-piece convex decomposition of the bowl, nests them only
 // partly: its pieces are thicker than the bowl's wall, and each bowl rests 47 mm above the one
 // below (measured), where kcbp's rest 25 mm above.

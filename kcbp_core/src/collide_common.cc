@@ -76,6 +76,7 @@ void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose
       const Contact& c = result.contacts[k];
       memory->in_a[k] = c.pos, memory->in_b[k] = f.apply_inverse(c.pos);
       memory->normal[k] = c.normal, memory->dist[k] = c.dist, memory->tri_a[k] = c.tri_a, memory->tri_b[k] = c.tri_b;
+      memory->vert_a[k] = c.vert_a, memory->vert_b[k] = c.vert_b;
     }
     memory->posed = true, memory->rotation = f.rotation, memory->translation = f.translation;
     memory->last_rotation = f.rotation, memory->last_translation = f.translation;

@@ -49,8 +49,11 @@ double ray_cast(const MeshBvh& m, const glm::dvec3& o, const glm::dvec3& d, doub
                 int32_t near_triangle = -1);
 
 // Contact candidates (A frame) from the intersecting pairs of a mesh-mesh query.
+// `memory` (or null): the pair's contacts from its last query, whose vertices stay inside where
+// they still are (see inside_vertices in mesh_contacts.cc).
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
-                            const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out);
+                            const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out,
+                            const ContactMemory* memory = nullptr);
 
 // Per intersecting pair (same index): its curve's length and B's face normal in A's frame, computed
 // once per query for the steps of penetration_candidates that each need them.
@@ -65,10 +68,11 @@ constexpr size_t kMaxLensPoints = 512;
 
 // The patch normal (A frame, from A to B): among `mean_normal` and the face normals of the patch's
 // cut triangles, the direction along which the lens points (the local intersection) are thinnest;
-// *out_width gets that thickness. See patch_normal.cc.
+// *out_width gets that thickness; `remembered` (the normals of the pair's last contacts, or none)
+// keep their place while about as thin. See patch_normal.cc.
 glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>& pairs, const PairGeometry& geometry,
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens,
-                              const glm::dvec3& mean_normal, double* out_width);
+                              const glm::dvec3& mean_normal, double* out_width, const std::vector<glm::dvec3>& remembered);
 
 // Whether candidate i lies within `spacing` of a kept one (the same point).
 bool near_any(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& kept, uint32_t i, double spacing);

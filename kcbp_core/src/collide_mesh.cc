@@ -469,7 +469,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     return 0;
   }
   if (!pairs.empty()) {
-    detail::penetration_candidates(a, b, f, pairs, cands);
+    detail::penetration_candidates(a, b, f, pairs, cands, memory);
   } else {
     for (const auto& p : near) {
       ContactCandidate c;

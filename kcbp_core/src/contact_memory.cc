@@ -17,6 +17,9 @@
 // differ: one vertex 0.6 mm deep comes and goes); the nut on its bolt 18 / 52 (|qvel| max 7e-2 /
 // 6e-3). The price: the ball rocks longer while it settles (up to 0.07 rad/s in its first seconds
 // against 0.045).
+// The memory also feeds the next mesh-mesh query itself (mesh_contacts.cc): the vertices its
+// contacts measured stay inside while they are, and its normals stay while about as thin, which
+// brought the bowl stack and the ball on the ring to rest (the vertex that came and went above).
 // Tried and dropped: thresholds relative to each patch's own deepest, or a check that every patch
 // about as deep as the deepest keeps a contact (the ball's set then changed at 70 and 590 of 1000
 // steps); keeping every remembered contact however shallow and swapping the deepest candidate in
@@ -106,6 +109,7 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
     if (!(c.dist <= o.margin)) continue;  // moved out of the margin
     c.pos = 0.5 * (on_a + on_b);
     c.tri_a = memory->tri_a[k], c.tri_b = memory->tri_b[k];
+    c.vert_a = memory->vert_a[k], c.vert_b = memory->vert_b[k];
     out.contacts.push_back(c);
   }
   std::sort(out.contacts.begin(), out.contacts.end(), deeper_contact);

@@ -13,6 +13,9 @@
 // patch with no vertex inside (two large faces crossing) gives contacts at the curve's segment
 // midpoints, as deep as the lens is thick along the normal.
 // The normal is then refined: the thinnest direction of the patch's lens (patch_normal.cc).
+// With the pair's contact memory, both the region and the normal have hysteresis: vertices the
+// last contacts measured stay inside while the exact test says so, and a normal they had stays
+// while the lens along it is about as thin (penetration_candidates).
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -53,6 +56,39 @@ struct Marks {
   }
 };
 
+// Whether a vertex lies inside the other mesh, exactly: by the side of its nearest crossing.
+// Within one of the vertex's cut triangles, the segment from the vertex to the nearest point c of
+// that triangle's crossings with the other surface meets the surface at c alone, so the vertex is
+// on the side of the other mesh's triangle there. Where c lies on an edge of the other mesh shared
+// by two cut triangles that disagree, the edge's convexity decides (convex: inside both planes;
+// reflex: inside either). Fed the vertex's crossings one by one (add), in its own mesh's frame.
+struct NearestCrossing {
+  double d2 = INFINITY;   // squared distance to the nearest crossing so far
+  glm::dvec3 at{0.0};     // that crossing point
+  glm::dvec3 normal{0.0}; // the other mesh's face normal there
+  int inside = -1;        // -1 until a crossing was added
+  // p0, p1: a crossing segment of a triangle through vertex w; n: the other mesh's face normal
+  // along it, `other` that face's corners, all in w's frame.
+  void add(const glm::dvec3& w, const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& n, const glm::dvec3 other[3], double tie) {
+    if (n == glm::dvec3(0.0)) return;  // a zero-area face has no side
+    const glm::dvec3 e = p1 - p0;
+    const double ee = glm::dot(e, e);
+    const double s = ee > 0 ? std::clamp(glm::dot(w - p0, e) / ee, 0.0, 1.0) : 0.0;  // ee > 0 guards
+    const glm::dvec3 c = p0 + e * s;
+    const double dist2 = glm::dot(w - c, w - c);
+    const int in = glm::dot(n, w - c) < 0 ? 1 : 0;
+    if (dist2 < d2 - tie) {
+      d2 = dist2, at = c, normal = n, inside = in;
+    } else if (dist2 <= d2 + tie && in != inside) {
+      double bend = 0;  // the corner of this face farthest from the nearest face's plane
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(glm::dot(normal, other[k] - at)) > std::abs(bend)) bend = glm::dot(normal, other[k] - at);
+      inside = bend < 0 ? 0 : 1;  // bends below the first plane: a convex edge
+      d2 = std::min(d2, dist2);
+    }
+  }
+};
+
 // A vertex of one mesh inside the other: its (welded) index, its A-frame position, and a triangle
 // of the other mesh cut next to it (where its flood started), from whose leaf its ray cast starts.
 struct InsideVertex {
@@ -74,6 +110,10 @@ struct Scratch {
   Marks tri_a, tri_b;  // per triangle: the first pair that cuts it (patch building)
   std::vector<uint32_t> parent, seeds, queue, radix;
   std::vector<uint32_t> near_of;  // per vertex: the other mesh's triangle whose cut made it a seed
+  std::vector<uint32_t> kept_a, kept_b;  // vertices of A and of B that the pair's last contacts measured inside
+  Marks keep;                            // per patch and side: the kept vertices, valued by their index in `crossing`
+  std::vector<NearestCrossing> crossing;
+  std::vector<glm::dvec3> remembered;    // the normals of the pair's last contacts
   std::vector<int> id_of;
   std::vector<std::vector<uint32_t>> patches;  // kept with their capacity; the first `num_patches` are in use
   std::vector<InsideVertex> in_b, in_a;
@@ -103,24 +143,27 @@ void mark_cut_vertices(const MeshBvh& m, const std::vector<IntersectPair>& pairs
 }
 
 // Vertices (welded, with A-frame positions) of `m` inside the other mesh near this patch.
+// `kept`: vertices of this side that the pair's last contacts measured inside (ContactMemory); a
+// seed among them that the vote below finds outside gets the exact test (NearestCrossing) and
+// stays inside where it still is.
 void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const MeshBvh& other,
                      const std::vector<IntersectPair>& pairs, const std::vector<uint32_t>& patch,
-                     const Marks& cut, Scratch& sc, std::vector<InsideVertex>& out) {
+                     const Marks& cut, Scratch& sc, std::vector<InsideVertex>& out, const std::vector<uint32_t>& kept) {
   const std::vector<glm::dvec3>& normal_b = sc.geometry.normal_b;
   auto pos = [&](uint32_t v) { return b_side ? f.apply(m.vertices[v]) : m.vertices[v]; };
   // Votes of each seed: inside when on the inner side of every cut through its triangles. Exact
   // where the other surface is convex near the seed; where it is concave or a saddle a far cut's
-  // plane can pass the other way, and the seed is lost although inside (known limit: a bowl
-  // nested in a bowl misses a 0.9 mm deep vertex at about half of its steps, a ball on a torus
-  // ring loses its deepest vertices). Tried and dropped: the side of the seed's nearest cut, which
-  // is exact (the segment from the seed to its triangle's nearest crossing point crosses the
-  // other surface once; where the crossing passes over an edge of the other mesh the edge's
-  // convexity decides). It calmed the bowl stack tenfold (|qvel| at rest 0.1 -> 1e-2) but made
-  // the ball on the torus ring rock at up to 0.2 rad/s (1e-3 now; 1e-2 -> 0.1 on a finer torus),
-  // whatever the memory's thresholds: the ball's vertices now counted are the deepest (vertical
-  // chords of 0.7 mm against 0.25), the ring's C-shaped patch has one normal tilted 29 degrees
-  // where the surface's is 56, and its deepest contact jumps between vertices 100 degrees apart
-  // around the ring from step to step. Splitting curved patches by the cell of A's face normal
+  // plane can pass the other way, and the seed is lost although inside (a bowl nested in a bowl
+  // missed a 0.9 mm deep vertex at about half of its steps, a ball on a torus ring loses its
+  // deepest vertices). A seed the pair's last contacts measured (`kept`) gets the exact test
+  // instead (NearestCrossing), so a resting contact keeps its vertices. Tried and dropped: the
+  // exact test for every seed. It calmed the bowl stack tenfold (|qvel| at rest 0.1 -> 1e-2) but
+  // made the ball on the torus ring rock at up to 0.2 rad/s (1e-3 then; 1e-2 -> 0.1 on a finer
+  // torus), whatever the memory's thresholds: the ball's vertices now counted are the deepest
+  // (vertical chords of 0.7 mm against 0.25), the ring's C-shaped patch has one normal tilted 29
+  // degrees where the surface's is 56, and its deepest contact jumps between vertices 100 degrees
+  // apart around the ring from step to step (measured again with the normals' hysteresis of
+  // thinnest_direction: 1.6e-2 rad/s). Splitting curved patches by the cell of A's face normal
   // (a cube map), each with its own normal, left the helical nut patch without support (it slid
   // 2.8 mm down its bolt) and cap-1 ring clearing 50% too deep. Doing it needs a contact model for
   // curved patches first.
@@ -129,6 +172,12 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   if (sc.near_of.size() < m.vertices.size()) sc.near_of.resize(m.vertices.size());  // written with each seed before read
   sc.seeds.clear();
   const glm::dmat3 rt = glm::transpose(f.rotation);
+  Marks& keep = sc.keep;
+  keep.clear(m.vertices.size());
+  sc.crossing.assign(kept.size(), NearestCrossing{});
+  for (uint32_t i = 0; i < kept.size(); ++i)
+    if (kept[i] < m.vertices.size() && keep.insert(kept[i])) keep.value[kept[i]] = i;
+  const double tie = 1e-18 * other.length_scale * other.length_scale;  // crossings this close are one point
   for (uint32_t pi : patch) {
     const IntersectPair& p = pairs[pi];
     // The cutting plane in this mesh's own frame (B's vertices then need no transform: one
@@ -140,8 +189,16 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
       const uint32_t in = glm::dot(n_other, m.vertices[w] - on_plane) < 0 ? 1 : 0;
       if (votes.insert(w)) votes.value[w] = in, sc.seeds.push_back(w), sc.near_of[w] = b_side ? p.ta : p.tb;
       else votes.value[w] &= in;
+      if (keep.has(w)) {
+        glm::dvec3 corners[3];
+        const auto& t = other.triangles[b_side ? p.ta : p.tb];
+        for (int k = 0; k < 3; ++k) corners[k] = b_side ? f.apply_inverse(other.vertices[t[k]]) : f.apply(other.vertices[t[k]]);
+        sc.crossing[keep.value[w]].add(m.vertices[w], on_plane, b_side ? f.apply_inverse(p.q) : p.q, n_other, corners, tie);
+      }
     }
   }
+  for (uint32_t i = 0; i < kept.size(); ++i)
+    if (kept[i] < m.vertices.size() && votes.has(kept[i]) && sc.crossing[i].inside == 1) votes.value[kept[i]] = 1;
   // Seeds in vertex order: the flood's order, so ties resolve alike.
   if (sc.seeds.size() > 256) radix_sort(sc.seeds, sc.radix);
   else std::sort(sc.seeds.begin(), sc.seeds.end());
@@ -223,10 +280,32 @@ void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScr
 }  // namespace
 
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
-                            const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out) {
+                            const std::vector<IntersectPair>& pairs, std::vector<ContactCandidate>& out,
+                            const ContactMemory* memory) {
   const uint32_t np = static_cast<uint32_t>(pairs.size());
   if (np == 0) return;
   Scratch& sc = thread_scratch<Scratch>();  // per thread: queries run concurrently
+  // The pair's last contacts (ContactMemory): their vertices stay inside where they still are
+  // (inside_vertices), and their normals stay where they are still about as thin
+  // (thinnest_direction). Both are hysteresis, so that a resting contact does not alternate
+  // between two answers. Measured (1000 steps, |v| and |w| of the free bodies at 12 s, before /
+  // with both): the bowl stack's upper bowl 1.6e-3 m/s, 3.4e-2 rad/s / 5.3e-5, 2.5e-3, its middle
+  // one 2.7e-4, 4.1e-3 / 1.2e-6, 1.8e-5; the ball on the torus ring 8.6e-6, 4.9e-6 / 4.6e-7,
+  // 1.3e-5 (at rest from 1 s on, where it rocked at 2-6e-2 rad/s until 2 s). Either alone fails:
+  // the vertices alone left the ball rocking at 1e-2 rad/s (one patch normal flipping between two
+  // face normals 25 degrees apart, step after step), the normals alone left the bowls rocking at
+  // 5 s (1.9e-2 rad/s).
+  // Tried and dropped: the exact test for every seed instead of the vote (bowls calm, but the ball
+  // on the ring, its deepest vertices now counted, rocked at 1.6e-2 rad/s and its patch's normal
+  // flipped as above); each contact's normal from the face its ray exits (the ball rocked at
+  // 1e-2 rad/s: faceted normals).
+  sc.kept_a.clear(), sc.kept_b.clear(), sc.remembered.clear();
+  if (memory)
+    for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
+      if (memory->vert_a[k] >= 0) sc.kept_a.push_back(static_cast<uint32_t>(memory->vert_a[k]));
+      if (memory->vert_b[k] >= 0) sc.kept_b.push_back(static_cast<uint32_t>(memory->vert_b[k]));
+      sc.remembered.push_back(memory->normal[k]);
+    }
   // Patches: union pairs sharing a triangle of A or of B (each pair joins the first pair that
   // cut the same triangle; the partition does not depend on the order of the unions).
   std::vector<uint32_t>& parent = sc.parent;
@@ -283,8 +362,8 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     if (!(glm::length(n) > 0)) n = glm::dvec3(0, 0, 1);  // every cut triangle degenerate: any unit vector
     n = glm::normalize(n);  // |n| > 0 checked above
     in_b.clear(), in_a.clear();
-    inside_vertices(b, true, f, a, pairs, patch, sc.cut_b, sc, in_b);
-    inside_vertices(a, false, f, b, pairs, patch, sc.cut_a, sc, in_a);
+    inside_vertices(b, true, f, a, pairs, patch, sc.cut_b, sc, in_b, sc.kept_b);
+    inside_vertices(a, false, f, b, pairs, patch, sc.cut_a, sc, in_a, sc.kept_a);
     // The lens of this patch (its crossing points, then B's and A's inside vertices), evenly
     // subsampled to about kMaxLensPoints; its thinnest face-normal direction replaces the mean
     // normal. Only the subsample is written (nut_bolt's patch has 26k lens points: copying them
@@ -300,7 +379,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       }
     }
     double thickness = 0.0;
-    n = thinnest_direction(a, pairs, geometry, patch, lens, n, &thickness);
+    n = thinnest_direction(a, pairs, geometry, patch, lens, n, &thickness, sc.remembered);
     double cmin = INFINITY, cmax = -INFINITY;
     for (uint32_t pi : patch)
       for (const glm::dvec3& c : {pairs[pi].p, pairs[pi].q}) cmin = std::min(cmin, glm::dot(n, c)), cmax = std::max(cmax, glm::dot(n, c));
@@ -323,6 +402,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       c.contact.normal = n;
       c.contact.dist = -t;
       c.contact.tri_a = hit;
+      c.contact.vert_b = static_cast<int32_t>(v.v);
       c.patch = static_cast<int>(pid);
       out.push_back(c), ++produced;
     }
@@ -336,6 +416,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       c.contact.normal = n;
       c.contact.dist = -t;
       c.contact.tri_b = hit;
+      c.contact.vert_a = static_cast<int32_t>(v.v);
       c.patch = static_cast<int>(pid);
       out.push_back(c), ++produced;
     }

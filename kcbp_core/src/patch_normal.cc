@@ -29,6 +29,9 @@ namespace {
 // lost 0.4% on cylinder-sphere.
 constexpr size_t kMaxCandidates = 24;        // distinct directions tried per patch
 constexpr double kSameDirection = 0.99996;   // cos 0.5 deg: candidates closer than this are one
+// Measured on the ball on the torus ring and the bowl stack: 0.02, 0.05 and 0.1 rest the same.
+constexpr double kKeepWidth = 0.05;
+constexpr double kNearDirection = 0.5;       // cos 60 deg: how far a remembered normal may lie from the choice
 
 // The lens (structure of arrays) and its extent along a direction, four independent min/max
 // chains so the loop is not one long dependency; a block of points at a time, then the
@@ -77,7 +80,7 @@ struct NormalScratch {
 
 glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>& pairs, const PairGeometry& geometry,
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens_in,
-                              const glm::dvec3& fallback, double* out_width) {
+                              const glm::dvec3& fallback, double* out_width, const std::vector<glm::dvec3>& remembered) {
   NormalScratch& scratch = thread_scratch<NormalScratch>();  // per thread: queries run concurrently
   Lens& lens = scratch.lens;
   lens.x.clear(), lens.y.clear(), lens.z.clear();
@@ -118,6 +121,28 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>
   for (size_t i = 1; i < candidates.size(); ++i) {
     const double w = width_along(candidates[i], lens, best_width);
     if (w < best_width) best_width = w, best = candidates[i];  // strict: the mean normal wins ties
+  }
+  // Hysteresis: a normal the pair's last contacts had keeps its place while the lens along it is
+  // within kKeepWidth of the thinnest (the thinnest of those). Two face normals of a resting
+  // patch about as thin otherwise alternate from step to step, and the object rocks (a ball on a
+  // torus ring: one patch's normal switched by 25 degrees every few steps). The depths, measured
+  // along the normal, then come out at most that much deeper. Only a unit normal within 60
+  // degrees of the choice: the width along -n is the width along n, and a normal remembered from
+  // a patch on the other side (a plate pinched between two fingers) must not turn this one round.
+  if (!remembered.empty() && lens.size() > 0) {
+    const double limit = best_width * (1 + kKeepWidth);
+    const glm::dvec3* keep = nullptr;
+    double keep_width = INFINITY;
+    for (const glm::dvec3& r : remembered) {
+      if (glm::dot(r, best) > kSameDirection) {  // the choice already
+        keep = nullptr;
+        break;
+      }
+      if (!(std::abs(glm::dot(r, r) - 1) < 1e-9 && glm::dot(r, best) > kNearDirection)) continue;
+      const double w = width_along(r, lens, std::min(limit, keep_width));
+      if (w <= limit && w < keep_width) keep = &r, keep_width = w;
+    }
+    if (keep) best = *keep, best_width = keep_width;
   }
   *out_width = lens.size() == 0 ? 0.0 : best_width;
   return best;

@@ -217,6 +217,31 @@ TEST(Contacts, OneContactCapOnAConvexContactIsTheDeepest) {
 // from a ring of nearly equally deep candidates and the set changes between queries; with it the
 // set stays. Then the ball is pushed hard against one side: that side's deepest point must be in
 // the answer (the memory gives way to depth), the same as without memory.
+// A contact measured from a vertex inside the other mesh names that vertex (Contact::vert_a,
+// vert_b: the contact memory keeps it inside at the next query where it still is), and it is
+// the vertex the depth belongs to; a primitive's contacts name none.
+TEST(Contacts, PenetrationContactsNameTheVertexTheyMeasure) {
+  const TriMesh small = test::box({0.3, 0.2, 0.1}, 2);
+  const auto a = build_mesh_bvh(test::box({1, 1, 0.5}, 4), {}), b = build_mesh_bvh(small, {});
+  const Pose pose = at({0.05, 0.02, 0.5 + 0.1 - 0.01});
+  CollideResult r;
+  ASSERT_EQ(collide(*a, Pose{}, *b, pose, CollideOptions{}, r), 4);
+  for (const Contact& c : r.contacts) {
+    EXPECT_EQ(c.vert_a, -1);  // A's vertices are all outside B
+    ASSERT_GE(c.vert_b, 0);
+    ASSERT_LT(static_cast<size_t>(c.vert_b), b->vertices.size());
+    const glm::dvec3 v = pose.rotation * b->vertices[c.vert_b] + pose.translation;
+    EXPECT_NEAR(v.z, 0.5 - 0.01, 1e-9) << "a bottom vertex of B, 0.01 below A's top";
+    EXPECT_NEAR(c.pos.z, v.z - 0.5 * c.dist, 1e-9) << "the contact sits midway along that vertex's depth";
+  }
+  Primitive box{PrimitiveType::kBox, {0.3, 0.2, 0.1}};
+  ASSERT_EQ(collide(*a, Pose{}, box, pose, CollideOptions{}, r), 4);
+  for (const Contact& c : r.contacts) {
+    EXPECT_EQ(c.vert_a, -1);
+    EXPECT_EQ(c.vert_b, -1);
+  }
+}
+
 TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
   // As coarse as ball_torus.xml's meshes, where each side of the contact has fewer inside
   // vertices than the rays cast per side: every one of them is a candidate, so the candidates

@@ -32,6 +32,9 @@ struct Contact {
   double dist = 0.0;       // signed distance, negative when penetrating, at most the margin
   int32_t tri_a = -1;      // triangle of A involved, -1 for a primitive
   int32_t tri_b = -1;      // triangle of B involved, -1 for a primitive
+  // Where the contact measures a vertex of one mesh inside the other (a mesh pair's
+  // penetration): that vertex (welded index) of A or of B; -1 otherwise.
+  int32_t vert_a = -1, vert_b = -1;
 };
 
 // Where the one normal set shared by all of a mesh's nodes comes from.
@@ -201,6 +204,7 @@ struct ContactMemory {
   glm::dvec3 normal[kMax];
   double dist[kMax] = {};
   int32_t tri_a[kMax] = {}, tri_b[kMax] = {};
+  int32_t vert_a[kMax] = {}, vert_b[kMax] = {};  // Contact::vert_a, vert_b: the next query keeps these vertices inside where they still are
   bool posed = false;       // the fields below hold the query that found the contacts
   glm::dmat3 rotation{1.0};  // B in A's frame then
   glm::dvec3 translation{0.0};
