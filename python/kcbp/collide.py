@@ -45,15 +45,17 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
     """Contacts between kcbp.Mesh `mesh_a` and `b` (a kcbp.Mesh or kcbp.Primitive) at the given poses.
 
     Returns kcbp.Contacts: pos (n, 3), normal (n, 3) from A to B, dist (n,) (negative when
-    penetrating, at most `margin`), tri_a / tri_b (n,), intersect, stats; deepest first, at most
+    penetrating, at most `margin`), tri_a / tri_b (n,), vert_a / vert_b (n,: the vertex inside the
+    other mesh whose depth a contact measured, else -1), intersect, stats; deepest first, at most
     max_contacts. The GIL is released during the query.
 
     cache: a kcbp.Cache kept with this pair of shapes while they move along a trajectory (temporal
     coherence, as the plugin does per pair): the same answers, faster at rest or apart.
 
     memory: a kcbp.ContactMemory kept with this pair along a trajectory (as the plugin does per
-    pair): a resting contact keeps its contact set from query to query instead of re-choosing it;
-    the answers then depend on the memory as well as the pose.
+    pair): a resting contact keeps its contact set from query to query instead of re-choosing it,
+    and between two meshes its inside vertices and its normals too (hysteresis); the answers then
+    depend on the memory as well as the pose.
 
     persist: with a memory, a pair that has moved slowly and less than this fraction of the smaller
     shape's size since its (two or more) remembered contacts were found gets them carried to the

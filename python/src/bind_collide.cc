@@ -145,6 +145,16 @@ void bind_collide(nb::module_& m) {
           for (const auto& x : c.r.contacts) v.push_back(x.tri_b);
           return own_i32(std::move(v));
         }, "(n,) triangle of B, -1 for a primitive")
+      .def_prop_ro("vert_a", [](const PyContacts& c) {
+          std::vector<int32_t> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.vert_a);
+          return own_i32(std::move(v));
+        }, "(n,) vertex of A inside B whose depth the contact measured, else -1")
+      .def_prop_ro("vert_b", [](const PyContacts& c) {
+          std::vector<int32_t> v;
+          for (const auto& x : c.r.contacts) v.push_back(x.vert_b);
+          return own_i32(std::move(v));
+        }, "(n,) vertex of B inside A whose depth the contact measured, else -1")
       .def_prop_ro("pairs", [](const PyContacts& c) {
           std::vector<int32_t> v;
           for (const auto& p : c.r.pairs) { v.push_back(p.first); v.push_back(p.second); }

@@ -45,6 +45,20 @@ def test_overlapping_cubes_give_the_exact_depth_and_normal(cube):
     assert np.all(np.abs(c.pos[:, 0] - 0.45) < 1e-9)
 
 
+def test_penetration_contacts_name_the_vertex_whose_depth_they_measure(cube):
+    # A small cube sunk 0.01 into the unit cube's top: its four bottom corners are inside.
+    v, f = box_mesh(0.2)
+    small = kcbp.Mesh(v, f, k=14, leaf=2, name="small cube")
+    c = kcbp.collide(cube, None, small, ([0.1, 0.05, 0.5 + 0.2 - 0.01], [1, 0, 0, 0]))
+    assert len(c) == 4 and c.intersect
+    assert np.all(c.vert_a == -1)  # none of the unit cube's corners is inside the small one
+    np.testing.assert_allclose(small.vertices[c.vert_b][:, 2], -0.2, atol=1e-12)  # its bottom corners
+    assert len(set(c.vert_b.tolist())) == 4
+    np.testing.assert_allclose(c.dist, -0.01, atol=1e-9)
+    sphere = kcbp.collide(cube, None, kcbp.Primitive("sphere", [0.25]), (np.array([0, 0, 0.7]), np.eye(3)))
+    assert sphere.vert_a.tolist() == [-1] and sphere.vert_b.tolist() == [-1]
+
+
 def test_separated_cubes_give_no_contact_and_a_margin_finds_them(cube):
     far = ([1.2, 0, 0], [1, 0, 0, 0])
     assert len(kcbp.collide(cube, None, cube, far)) == 0
