@@ -21,6 +21,13 @@ struct PyContacts {
   CollideResult r;
 };
 
+// One index field of every contact (a triangle or a vertex, -1 for none) as an (n,) int32 array.
+nb::object index_column(const PyContacts& c, int32_t Contact::*field) {
+  std::vector<int32_t> v;
+  for (const auto& x : c.r.contacts) v.push_back(x.*field);
+  return own_i32(std::move(v));
+}
+
 // A CandidateCache for one pair of shapes along a trajectory, held from Python. It keeps the
 // pair's meshes alive (the core cache checks their addresses, which a freed mesh's successor
 // could reuse) and is reset when handed another pair; one query uses it at a time.
@@ -135,26 +142,12 @@ void bind_collide(nb::module_& m) {
           for (const auto& x : c.r.contacts) v.push_back(x.dist);
           return own_doubles(std::move(v));
         }, "(n,) signed distances, negative when penetrating; deepest first")
-      .def_prop_ro("tri_a", [](const PyContacts& c) {
-          std::vector<int32_t> v;
-          for (const auto& x : c.r.contacts) v.push_back(x.tri_a);
-          return own_i32(std::move(v));
-        }, "(n,) triangle of A")
-      .def_prop_ro("tri_b", [](const PyContacts& c) {
-          std::vector<int32_t> v;
-          for (const auto& x : c.r.contacts) v.push_back(x.tri_b);
-          return own_i32(std::move(v));
-        }, "(n,) triangle of B, -1 for a primitive")
-      .def_prop_ro("vert_a", [](const PyContacts& c) {
-          std::vector<int32_t> v;
-          for (const auto& x : c.r.contacts) v.push_back(x.vert_a);
-          return own_i32(std::move(v));
-        }, "(n,) vertex of A inside B whose depth the contact measured, else -1")
-      .def_prop_ro("vert_b", [](const PyContacts& c) {
-          std::vector<int32_t> v;
-          for (const auto& x : c.r.contacts) v.push_back(x.vert_b);
-          return own_i32(std::move(v));
-        }, "(n,) vertex of B inside A whose depth the contact measured, else -1")
+      .def_prop_ro("tri_a", [](const PyContacts& c) { return index_column(c, &Contact::tri_a); }, "(n,) triangle of A")
+      .def_prop_ro("tri_b", [](const PyContacts& c) { return index_column(c, &Contact::tri_b); }, "(n,) triangle of B, -1 for a primitive")
+      .def_prop_ro("vert_a", [](const PyContacts& c) { return index_column(c, &Contact::vert_a); },
+                   "(n,) vertex of A inside B whose depth the contact measured, else -1")
+      .def_prop_ro("vert_b", [](const PyContacts& c) { return index_column(c, &Contact::vert_b); },
+                   "(n,) vertex of B inside A whose depth the contact measured, else -1")
       .def_prop_ro("pairs", [](const PyContacts& c) {
           std::vector<int32_t> v;
           for (const auto& p : c.r.pairs) { v.push_back(p.first); v.push_back(p.second); }
