@@ -104,8 +104,8 @@ void ReadMemory(const mjtNum* slot, bool a_is_lower, ContactMemory* memory) {
   memory->posed = slot[1] != 0;
   memory->margin = slot[2];
   memory->max_contacts = ReadIndex(slot[3]);  // -1 for a bad value: never a query's cap, so no persistence
-  ReadPose(slot + 4, a_is_lower, &memory->rotation, &memory->translation);
-  ReadPose(slot + 19, a_is_lower, &memory->last_rotation, &memory->last_translation);
+  ReadPose(slot + kMemoryFoundAt, a_is_lower, &memory->rotation, &memory->translation);
+  ReadPose(slot + kMemoryLast, a_is_lower, &memory->last_rotation, &memory->last_translation);
   for (int k = 0; k < memory->count; ++k) {
     const mjtNum* e = slot + kMemoryHeader + kMemoryPerContact * k;
     const glm::dvec3 p_lower(e[0], e[1], e[2]), p_higher(e[3], e[4], e[5]), n_lower(e[6], e[7], e[8]);
@@ -132,8 +132,8 @@ void WriteMemory(const ContactMemory& memory, bool a_is_lower, mjtNum* slot) {
   slot[1] = memory.posed ? 1 : 0;
   slot[2] = memory.margin;
   slot[3] = memory.max_contacts;
-  WritePose(memory.rotation, memory.translation, a_is_lower, slot + 4);
-  WritePose(memory.last_rotation, memory.last_translation, a_is_lower, slot + 19);
+  WritePose(memory.rotation, memory.translation, a_is_lower, slot + kMemoryFoundAt);
+  WritePose(memory.last_rotation, memory.last_translation, a_is_lower, slot + kMemoryLast);
   for (int k = 0; k < memory.count; ++k) {
     const glm::dvec3& lower = a_is_lower ? memory.in_a[k] : memory.in_b[k];
     const glm::dvec3& higher = a_is_lower ? memory.in_b[k] : memory.in_a[k];

@@ -26,6 +26,8 @@ namespace kcbp::plugin {
 // higher's, its normal in the lower's frame from lower to higher, its distance, and its
 // triangles of the lower and the higher geom, then its vertices of the lower and the higher geom
 // (Contact::vert_a, vert_b) (kcbp::ContactMemory, persistence included).
+inline constexpr int kMemoryFoundAt = 4;   // where the pose the contacts were found at starts
+inline constexpr int kMemoryLast = 19;     // where the pose at the pair's last query starts
 inline constexpr int kMemoryHeader = 34;
 inline constexpr int kMemoryPerContact = 14;
 inline constexpr int kMemorySlotSize = kMemoryHeader + kMemoryPerContact * ContactMemory::kMax;

@@ -1,6 +1,9 @@
 # Scene tests: MuJoCo models from models/scenes, stepped and checked against geometric answers.
 add_library(kcbp_scene_support STATIC scene_variants.cc reference.cc contact_sets.cc)
-target_include_directories(kcbp_scene_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The plugin's headers (its plugin_state layout) and the core's they include; nothing linked.
+target_include_directories(kcbp_scene_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/plugin
+                           $<TARGET_PROPERTY:kcbp_core,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(kcbp_scene_support PUBLIC $<TARGET_PROPERTY:kcbp_core,INTERFACE_COMPILE_DEFINITIONS>)
 target_link_libraries(kcbp_scene_support PUBLIC kcbp_mujoco)
 target_compile_definitions(kcbp_scene_support PRIVATE
   KCBP_DEFAULT_PLUGIN_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}" KCBP_DEFAULT_MODELS="${PROJECT_SOURCE_DIR}/models")

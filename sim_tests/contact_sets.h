@@ -6,6 +6,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "contact_memory_state.h"  // plugin/: the slot layout, shared rather than copied
+
 namespace kcbp::sim {
 
 using ContactPoints = std::vector<std::array<double, 3>>;
@@ -21,11 +23,12 @@ ContactPoints AllContacts(const mjModel* m, const mjData* d);
 // far less than that); one that alternates between sets rocks.
 bool ContactSetChanged(const ContactPoints& before, const ContactPoints& now);
 
-// The kcbp instance's per-pair memory slots in plugin_state (mirrors plugin/contact_memory_state.h:
-// contact count, flags, the pose the contacts were found at, the pose at the last query, then the
-// contacts). A step that carried a pair's contacts (persistence) leaves the found-at pose as it
-// was and moves the last pose.
-inline constexpr int kSlotFoundAt = 4, kSlotLast = 19, kSlotHeader = 34, kSlotSize = kSlotHeader + 14 * 8;
+// The kcbp instance's per-pair memory slots in plugin_state, as the plugin lays them out
+// (plugin/contact_memory_state.h: contact count, flags, the pose the contacts were found at, the
+// pose at the last query, then the contacts). A step that carried a pair's contacts (persistence)
+// leaves the found-at pose as it was and moves the last pose.
+inline constexpr int kSlotFoundAt = plugin::kMemoryFoundAt, kSlotLast = plugin::kMemoryLast, kSlotHeader = plugin::kMemoryHeader,
+                     kSlotSize = plugin::kMemorySlotSize;
 
 // Of the pairs of plugin instance 0 holding contacts now, how many carried them into this step
 // (`before`: plugin_state before the step).

@@ -212,11 +212,6 @@ TEST(Contacts, OneContactCapOnAConvexContactIsTheDeepest) {
   }
 }
 
-// A ContactMemory along a jittering rest (a ball seated on a torus ring, moved by micrometres and
-// microradians each query, as a resting body is): without memory the 4 contacts are re-picked
-// from a ring of nearly equally deep candidates and the set changes between queries; with it the
-// set stays. Then the ball is pushed hard against one side: that side's deepest point must be in
-// the answer (the memory gives way to depth), the same as without memory.
 // A contact measured from a vertex inside the other mesh names that vertex (Contact::vert_a,
 // vert_b: the contact memory keeps it inside at the next query where it still is), and it is
 // the vertex the depth belongs to; a primitive's contacts name none.
@@ -242,6 +237,11 @@ TEST(Contacts, PenetrationContactsNameTheVertexTheyMeasure) {
   }
 }
 
+// A ContactMemory along a jittering rest (a ball seated on a torus ring, moved by micrometres and
+// microradians each query, as a resting body is): without memory the 4 contacts are re-picked
+// from a ring of nearly equally deep candidates and the set changes between queries; with it the
+// set stays. Then the ball is pushed hard against one side: that side's deepest point must be in
+// the answer (the memory gives way to depth), the same as without memory.
 TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
   // As coarse as ball_torus.xml's meshes, where each side of the contact has fewer inside
   // vertices than the rays cast per side: every one of them is a candidate, so the candidates
