@@ -199,15 +199,18 @@ void inside_vertices(const MeshBvh& m, bool b_side, const RelativePose& f, const
   }
   for (uint32_t i = 0; i < kept.size(); ++i)
     if (kept[i] < m.vertices.size() && votes.has(kept[i]) && sc.crossing[i].inside == 1) votes.value[kept[i]] = 1;
-  // Seeds in vertex order: the flood's order, so ties resolve alike.
-  if (sc.seeds.size() > 256) radix_sort(sc.seeds, sc.radix);
-  else std::sort(sc.seeds.begin(), sc.seeds.end());
-  Marks& seen = sc.seen;
-  seen.clear(m.vertices.size());
+  // The flood starts from the seeds voted inside, in vertex order, so ties resolve alike whatever
+  // order the pairs came in. Only those are sorted: most seeds of a wide shallow patch are outside
+  // (a nested bowl's 700 seeds hold 2 inside, and sorting all of them was a tenth of its query).
   std::vector<uint32_t>& queue = sc.queue;
   queue.clear();
   for (uint32_t w : sc.seeds)
-    if (votes.value[w]) queue.push_back(w), seen.insert(w), seen.value[w] = sc.near_of[w];
+    if (votes.value[w]) queue.push_back(w);
+  if (queue.size() > 256) radix_sort(queue, sc.radix);
+  else std::sort(queue.begin(), queue.end());
+  Marks& seen = sc.seen;
+  seen.clear(m.vertices.size());
+  for (uint32_t w : queue) seen.insert(w), seen.value[w] = sc.near_of[w];
   for (size_t qi = 0; qi < queue.size() && queue.size() < kMaxFlood; ++qi) {
     const uint32_t v = queue[qi];
     for (uint32_t e = m.adj_begin[v]; e < m.adj_begin[v + 1]; ++e) {
