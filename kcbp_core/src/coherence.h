@@ -66,6 +66,13 @@ inline double skin_for(double size, double motion_per_query) {
 // holds many more candidates than a new traversal reaches (a pair that slowed down or came to rest).
 constexpr double kOversizedSkin = 4.0;
 
+// The skin of an outer list (CandidateCache::outer): kOuterSkin times the skin of a slow pair's
+// list (kMinSkin of the size), so that several lists are cut from it. Not more for faster pairs:
+// the bowls of bowl_stack falling into each other (skins of 1-2 mm) made outer lists of 200k
+// pairs from 100k node tests, and the step took 5% longer than with no outer lists.
+constexpr double kOuterSkin = 4.0;
+inline double outer_skin_for(double size) { return kOuterSkin * kMinSkin * size; }
+
 constexpr size_t kMaxCachedCandidates = size_t(1) << 20;  // 8 MiB; beyond it the query keeps no list
 
 // A query's use of its cache at relative pose (r, t): the list, when it still holds for this

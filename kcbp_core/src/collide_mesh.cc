@@ -97,6 +97,7 @@ struct Query {
   // Spheres and boxes carry the float slop in their padding; slab offsets and node vertices do
   // not, so their gaps give up `slop` (a.cull_slop + b.cull_slop).
   bool track = false;
+  bool defer_exact = false;  // recording an outer list: no exact tests (the list cut from it makes them)
   double gap = INFINITY, slop = 0;
   void bound(double g) { gap = std::min(gap, g); }
 
@@ -210,6 +211,7 @@ struct Query {
           }
           record->push_back({ka[i].id, kb[j].id});
           record_gaps->push_back(std::nextafter(float(planes), 0.0f));  // rounded down: still a lower bound
+          if (defer_exact) continue;
           // Exact tests only within the query's own cull distance: the skin's extra pairs are far
           // apart now, and their triangle_gap bounds cost a closest-point search each.
           const glm::dvec3 shrink(s - sep), lo = ka[i].lo + shrink, hi = ka[i].hi - shrink;  // A's box with sep
@@ -347,6 +349,47 @@ struct Query {
     }
   }
 
+  // A new list (record, record_gaps at node_sep) cut from an outer one made `motion` ago: each
+  // outer pair that its plane gap then, less the motion, no longer keeps beyond node_sep gets the
+  // boxes and plane test leaf_pair gives a pair when recording, and the exact tests within sep;
+  // in the outer list's order, which is the traversal's, so the list and the exact tests come in
+  // the plain query's order too (with pairs it would cull). A pair outside the outer list lies
+  // beyond margin + outer skin - motion, so beyond node_sep (the caller bounds those).
+  void run_outer(const std::vector<std::pair<uint32_t, uint32_t>>& list, const std::vector<float>& gaps, double motion) {
+    const double s = node_sep;
+    for (size_t c = 0; c < list.size(); ++c) {
+      const double apart = double(gaps[c]) - motion;  // a lower bound on the pair's distance now
+      if (apart > s) {
+        if (track) bound(apart);
+        continue;
+      }
+      const auto [ta_id, tb_id] = list[c];
+      const Tri ta = detail::triangle(a, ta_id);
+      const auto& iv = b.triangles[tb_id];
+      const Tri tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+      const glm::dvec3 lo_a = box_low(ta) - s, hi_a = box_high(ta) + s;
+      const glm::dvec3 lo_b = box_low(tb), hi_b = box_high(tb);
+      if (box_apart(lo_b, hi_b, lo_a, hi_a)) {
+        if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + s);  // A's box holds s
+        continue;
+      }
+      const double plane_bound = plane_gap(ta_id, ta, tb_id, tb);
+      const double planes = plane_bound == INFINITY ? 0.0 : plane_bound;
+      if (planes > s) {
+        if (track) bound(planes);
+        continue;
+      }
+      record->push_back({ta_id, tb_id});
+      record_gaps->push_back(std::nextafter(float(planes), 0.0f));  // rounded down: still a lower bound
+      const glm::dvec3 shrink(s - sep);  // A's box with sep
+      if (box_apart(lo_b, hi_b, lo_a + shrink, hi_a - shrink)) {
+        if (track) bound(box_gap(lo_b, hi_b, lo_a + shrink, hi_a - shrink) + sep);
+        continue;
+      }
+      exact_pair(ta_id, ta, tb_id, tb);
+    }
+  }
+
   void run() {
     constexpr int kStack = 512;  // depth <= 64 per tree: the stack grows by at most three per level of either
     uint32_t stack[kStack][2];
@@ -451,11 +494,39 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     } else {
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
       if (cache->skin > 0) {
+        // The new list is cut from the outer list while B has moved less than the outer skin
+        // less this list's since; else a traversal makes a new outer list first and the list is
+        // cut from that; a pair too fast for an outer list to outlast two of its lists (skin
+        // above half the outer skin) makes its list by a traversal of its own, as before.
+        const bool outer_here = cache->outer_skin > 0 && cache->outer_a == &a && cache->outer_b == &b && cache->outer_margin == o.margin;
+        double outer_motion = outer_here ? detail::motion_bound(reach_b, cache->outer_rotation, cache->outer_translation, f.rotation, f.translation) : 0.0;
+        const double outer_skin = detail::outer_skin_for(std::min(a.length_scale, b.length_scale));
+        if (outer_here && outer_motion + cache->skin <= cache->outer_skin) {
+          out.stats.from_candidate_cache = true;  // no traversal
+        } else if (cache->skin > 0.5 * outer_skin) {
+          cache->outer_skin = 0, cache->outer.clear(), cache->outer_gaps.clear();  // too fast for one: a traversal per list
+        } else {
+          cache->outer.clear(), cache->outer_gaps.clear();
+          cache->outer_a = &a, cache->outer_b = &b, cache->outer_margin = o.margin;
+          cache->outer_skin = outer_skin;
+          cache->outer_rotation = f.rotation, cache->outer_translation = f.translation;
+          q.node_sep = sep + cache->outer_skin;
+          q.record = &cache->outer, q.record_gaps = &cache->outer_gaps, q.defer_exact = true;
+          q.run();
+          outer_motion = 0;
+          if (cache->outer.size() > detail::kMaxCachedCandidates) cache->outer_skin = 0, cache->outer.clear(), cache->outer_gaps.clear();
+        }
         q.node_sep = sep + cache->skin;
-        q.record = &cache->candidates;
-        q.record_gaps = &cache->gaps;
+        q.record = &cache->candidates, q.record_gaps = &cache->gaps, q.defer_exact = false;
+        if (cache->outer_skin > 0) {
+          q.bound(o.margin + cache->outer_skin - outer_motion);  // the pairs outside the outer list
+          q.run_outer(cache->outer, cache->outer_gaps, outer_motion);
+        } else {
+          q.run();  // no outer list (too fast, or too long to keep): the list from a traversal of its own
+        }
+      } else {
+        q.run();  // skin 0 (moving fast): the plain query, and no list
       }
-      q.run();  // skin 0 (moving fast): the plain query, and no list
       detail::list_made(*cache);
     }
   } else {

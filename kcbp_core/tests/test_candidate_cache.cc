@@ -1,7 +1,7 @@
 // A query that runs a CandidateCache's leaf pairs gives what the plain query gives, bit for bit,
 // along trajectories of concave pairs in contact: resting (the list kept for good), drifting
-// slowly (kept for a while) and jumping (remade every query), with and without a margin; and
-// the same for every primitive against a mesh.
+// slowly (kept for a while, new lists cut from the outer list) and jumping (remade every query),
+// with and without a margin; and the same for every primitive against a mesh.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,7 +75,8 @@ struct Trajectory {
 };
 
 // A ball seated in a torus ring, then moved along the trajectory with a slow wobble.
-void run(const Trajectory& tr, double margin, int* from_cache) {
+// `cuts` counts the queries that made a new list without a traversal: cut from the outer list.
+void run(const Trajectory& tr, double margin, int* from_cache, int* cuts = nullptr) {
   const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
   const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
   const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) - 0.01;  // slightly sunk into the ring
@@ -93,6 +94,8 @@ void run(const Trajectory& tr, double margin, int* from_cache) {
     collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
     expect_same(plain, cached, i);
     *from_cache += cached.stats.from_candidate_cache;
+    const bool list_made_here = cache.valid && cache.rotation == pb.rotation && cache.translation == pb.translation;
+    if (cuts && list_made_here && cached.stats.node_tests == 0) ++*cuts;
     if (!cached.stats.from_candidate_cache) {
       EXPECT_EQ(cached.separation, plain.separation);
     }
@@ -106,10 +109,11 @@ TEST(CandidateCache, RestingPairRunsFromTheListAndMatchesThePlainQuery) {
 }
 
 TEST(CandidateCache, DriftingPairMatchesThePlainQuery) {
-  int hits = 0;
-  run({"drifting", 2e-4}, 0.0, &hits);
+  int hits = 0, cuts = 0;
+  run({"drifting", 2e-4}, 0.0, &hits, &cuts);
   EXPECT_GT(hits, 0);
   EXPECT_LT(hits, 200);
+  EXPECT_GT(cuts, 0);  // new lists cut from the outer list, with the plain query's answers
 }
 
 TEST(CandidateCache, JumpingPairMatchesThePlainQuery) {
@@ -120,8 +124,10 @@ TEST(CandidateCache, JumpingPairMatchesThePlainQuery) {
 
 TEST(CandidateCache, MarginQueriesMatchThePlainQuery) {
   int hits = 0;
-  run({"drifting with margin", 2e-4}, 0.02, &hits);
+  int cuts = 0;
+  run({"drifting with margin", 2e-4}, 0.02, &hits, &cuts);
   EXPECT_GT(hits, 0);
+  EXPECT_GT(cuts, 0);
 }
 
 // A ball hovering just above the ring: queries from the list still prove a separation, and it
@@ -315,7 +321,8 @@ TEST(CandidateCache, AnotherPairOrMarginRemakesTheList) {
   EXPECT_TRUE(r.stats.from_candidate_cache);
   collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // another B
   EXPECT_FALSE(r.stats.from_candidate_cache);
-  o.margin = 0.01;
+  // Another margin, one beyond the separation just proven (else its certificate answers).
+  o.margin = r.separation + 0.01;
   collide(*torus, Pose{}, *ball2, pb, o, r, &cache);  // another margin
   EXPECT_FALSE(r.stats.from_candidate_cache);
   Pose nan_pose = pb;

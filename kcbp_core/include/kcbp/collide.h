@@ -161,6 +161,17 @@ struct CandidateCache {
   // Mesh-mesh: per candidate, how many queries from the list found it apart, up to 2: the second
   // raises its gap to the exact distance it found (less the motion since listing).
   std::vector<uint8_t> measured;
+  // Mesh-mesh: a wider list that new lists are cut from without a traversal (a Verlet list of
+  // the Verlet list): the pairs within margin + outer_skin (kOuterSkin times the list's skin) at
+  // the last traversal's pose, with each one's plane gap then. Cut from while B has moved less
+  // than outer_skin - skin since; only the traversal makes it, and clear() keeps it.
+  std::vector<std::pair<uint32_t, uint32_t>> outer;
+  std::vector<float> outer_gaps;
+  const MeshBvh* outer_a = nullptr;
+  const MeshBvh* outer_b = nullptr;
+  double outer_margin = -1, outer_skin = 0;  // outer_skin 0: no outer list
+  glm::dmat3 outer_rotation{1.0};
+  glm::dvec3 outer_translation{0.0};
   bool valid = false;    // the list above holds for a, b, margin (and primitive) at rotation, translation
   bool tracked = false;  // last_* hold the previous query's pose of this pair (for its motion per query)
   // The certificate of a mesh-mesh pair apart: the separation proven at that pose (B in A's frame).
