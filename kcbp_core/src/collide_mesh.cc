@@ -198,32 +198,68 @@ struct Query {
           continue;
         }
         if (record) {
-          // Pairs whose planes keep them farther apart than s cannot come within sep while the
-          // list lasts: left out. The rest keep that bound, so that a query from the list skips
-          // them unread while they stay apart (measured: most box-overlapping pairs of a resting
-          // contact lie a millimetre or more off each other's plane).
-          // (A zero-area triangle has no plane: listed with bound 0, tested as the plain query would.)
-          const double plane_bound = plane_gap(ka[i].id, ka[i].t, kb[j].id, kb[j].t);
-          const double planes = plane_bound == INFINITY ? 0.0 : plane_bound;
-          if (planes > s) {
-            if (track) bound(planes);
-            continue;
-          }
-          record->push_back({ka[i].id, kb[j].id});
-          record_gaps->push_back(std::nextafter(float(planes), 0.0f));  // rounded down: still a lower bound
-          if (defer_exact) continue;
-          // Exact tests only within the query's own cull distance: the skin's extra pairs are far
-          // apart now, and their triangle_gap bounds cost a closest-point search each.
-          const glm::dvec3 shrink(s - sep), lo = ka[i].lo + shrink, hi = ka[i].hi - shrink;  // A's box with sep
-          if (box_apart(kb[j].lo, kb[j].hi, lo, hi)) {
-            if (track) bound(box_gap(kb[j].lo, kb[j].hi, lo, hi) + sep);
-            continue;
-          }
+          record_pair(ka[i].id, ka[i].t, ka[i].lo, ka[i].hi, kb[j].id, kb[j].t, kb[j].lo, kb[j].hi);
+          continue;
         }
         if (exact_pair(ka[i].id, ka[i].t, kb[j].id, kb[j].t)) return true;
       }
     }
     return false;
+  }
+
+  // A pair whose boxes (A's grown by node_sep: lo_a, hi_a) overlap, while a list is recorded.
+  // Pairs whose planes keep them farther apart than node_sep cannot come within sep while the list
+  // lasts: left out. The rest keep that bound, so that a query from the list skips them unread
+  // while they stay apart (measured: most box-overlapping pairs of a resting contact lie a
+  // millimetre or more off each other's plane). A zero-area triangle has no plane: listed with
+  // bound 0, tested as the plain query would. Then the exact tests, only within the query's own
+  // cull distance sep (not for an outer list: the lists cut from it test): the skin's extra pairs
+  // are far apart now, and their triangle_gap bounds cost a closest-point search each. (Lists are
+  // made by full queries only, never boolean ones, so nothing stops early here.)
+  [[gnu::always_inline]] void record_pair(uint32_t ta_id, const Tri& ta, const glm::dvec3& lo_a, const glm::dvec3& hi_a, uint32_t tb_id,
+                   const Tri& tb, const glm::dvec3& lo_b, const glm::dvec3& hi_b) {
+    const double plane_bound = plane_gap(ta_id, ta, tb_id, tb);
+    const double planes = plane_bound == INFINITY ? 0.0 : plane_bound;
+    if (planes > node_sep) {
+      if (track) bound(planes);
+      return;
+    }
+    record->push_back({ta_id, tb_id});
+    record_gaps->push_back(std::nextafter(float(planes), 0.0f));  // rounded down: still a lower bound
+    if (defer_exact) return;
+    const glm::dvec3 shrink(node_sep - sep), lo = lo_a + shrink, hi = hi_a - shrink;  // A's box with sep
+    if (box_apart(lo_b, hi_b, lo, hi)) {
+      if (track) bound(box_gap(lo_b, hi_b, lo, hi) + sep);
+      return;
+    }
+    exact_pair(ta_id, ta, tb_id, tb);
+  }
+
+  // A listed pair, its bound `gap` made `motion` ago, that may lie within `cull` by that bound and
+  // then by its boxes (A's grown by cull): its triangles (B's in A's frame) and boxes are written;
+  // else false, and the pair bounds the query.
+  // Both helpers are forced inline: they run once per listed pair, and as calls they cost the
+  // bowl stack's settling steps 1.8% more instructions.
+  struct Listed {
+    Tri ta, tb;
+    glm::dvec3 lo_a, hi_a, lo_b, hi_b;  // A's grown by cull
+  };
+  [[gnu::always_inline]] bool listed_within(const std::pair<uint32_t, uint32_t>& pair, float gap, double motion, double cull, Listed& l) {
+    const double apart = double(gap) - motion;  // a lower bound on the pair's distance now
+    if (apart > cull) {
+      if (track) bound(apart);
+      return false;
+    }
+    l.ta = detail::triangle(a, pair.first);
+    const auto& iv = b.triangles[pair.second];
+    l.tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+    l.lo_a = box_low(l.ta) - cull, l.hi_a = box_high(l.ta) + cull;
+    l.lo_b = box_low(l.tb), l.hi_b = box_high(l.tb);
+    if (box_apart(l.lo_b, l.hi_b, l.lo_a, l.hi_a)) {
+      if (track) bound(box_gap(l.lo_b, l.hi_b, l.lo_a, l.hi_a) + cull);  // A's box holds cull
+      return false;
+    }
+    return true;
   }
 
   // The exact tests of one triangle pair that passed the box tests; true when a boolean query may stop.
@@ -316,22 +352,11 @@ struct Query {
                       std::vector<uint8_t>& measured, double motion, bool measure) {
     if (measure && measured.size() != list.size()) measured.assign(list.size(), 0);  // read only when measuring
     const double rounding = 1e-12 * (a.length_scale + b.length_scale);  // of the closest points' distance
+    Listed l;
     for (size_t c = 0; c < list.size(); ++c) {
-      const double apart = double(gaps[c]) - motion;  // a lower bound on the pair's distance now
-      if (apart > sep) {
-        if (track) bound(apart);
-        continue;
-      }
+      if (!listed_within(list[c], gaps[c], motion, sep, l)) continue;
       const auto [ta_id, tb_id] = list[c];
-      const Tri ta = detail::triangle(a, ta_id);
-      const auto& iv = b.triangles[tb_id];
-      const Tri tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
-      const glm::dvec3 lo_a = box_low(ta) - sep, hi_a = box_high(ta) + sep;
-      const glm::dvec3 lo_b = box_low(tb), hi_b = box_high(tb);
-      if (box_apart(lo_b, hi_b, lo_a, hi_a)) {
-        if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + sep);  // A's box holds sep
-        continue;
-      }
+      const Tri &ta = l.ta, &tb = l.tb;
       if (!measure || track) {  // track: no contact found yet, this query may prove the pair apart
         exact_pair(ta_id, ta, tb_id, tb);
         continue;
@@ -356,38 +381,10 @@ struct Query {
   // the plain query's order too (with pairs it would cull). A pair outside the outer list lies
   // beyond margin + outer skin - motion, so beyond node_sep (the caller bounds those).
   void run_outer(const std::vector<std::pair<uint32_t, uint32_t>>& list, const std::vector<float>& gaps, double motion) {
-    const double s = node_sep;
-    for (size_t c = 0; c < list.size(); ++c) {
-      const double apart = double(gaps[c]) - motion;  // a lower bound on the pair's distance now
-      if (apart > s) {
-        if (track) bound(apart);
-        continue;
-      }
-      const auto [ta_id, tb_id] = list[c];
-      const Tri ta = detail::triangle(a, ta_id);
-      const auto& iv = b.triangles[tb_id];
-      const Tri tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
-      const glm::dvec3 lo_a = box_low(ta) - s, hi_a = box_high(ta) + s;
-      const glm::dvec3 lo_b = box_low(tb), hi_b = box_high(tb);
-      if (box_apart(lo_b, hi_b, lo_a, hi_a)) {
-        if (track) bound(box_gap(lo_b, hi_b, lo_a, hi_a) + s);  // A's box holds s
-        continue;
-      }
-      const double plane_bound = plane_gap(ta_id, ta, tb_id, tb);
-      const double planes = plane_bound == INFINITY ? 0.0 : plane_bound;
-      if (planes > s) {
-        if (track) bound(planes);
-        continue;
-      }
-      record->push_back({ta_id, tb_id});
-      record_gaps->push_back(std::nextafter(float(planes), 0.0f));  // rounded down: still a lower bound
-      const glm::dvec3 shrink(s - sep);  // A's box with sep
-      if (box_apart(lo_b, hi_b, lo_a + shrink, hi_a - shrink)) {
-        if (track) bound(box_gap(lo_b, hi_b, lo_a + shrink, hi_a - shrink) + sep);
-        continue;
-      }
-      exact_pair(ta_id, ta, tb_id, tb);
-    }
+    Listed l;
+    for (size_t c = 0; c < list.size(); ++c)
+      if (listed_within(list[c], gaps[c], motion, node_sep, l))
+        record_pair(list[c].first, l.ta, l.lo_a, l.hi_a, list[c].second, l.tb, l.lo_b, l.hi_b);
   }
 
   void run() {
