@@ -493,15 +493,21 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       if (cache->skin > 0) {
         // The new list is cut from the outer list while B has moved less than the outer skin
         // less this list's since; else a traversal makes a new outer list first and the list is
-        // cut from that; a pair too fast for an outer list to outlast two of its lists (skin
-        // above half the outer skin) makes its list by a traversal of its own, as before.
-        const bool outer_here = cache->outer_skin > 0 && cache->outer_a == &a && cache->outer_b == &b && cache->outer_margin == o.margin;
+        // cut from that. A pair too fast for an outer list to outlast two of its lists (skin
+        // above half the outer skin), or whose outer list was too long to keep (over
+        // kMaxCachedCandidates: not tried again for the pair), makes its list by a traversal
+        // of its own, as before.
+        const bool same_pair = cache->outer_a == &a && cache->outer_b == &b && cache->outer_margin == o.margin;
+        const bool outer_here = same_pair && cache->outer_skin > 0;
+        const bool overflowed = same_pair && cache->outer_skin < 0;  // this pair's last one was too long to keep
         double outer_motion = outer_here ? detail::motion_bound(reach_b, cache->outer_rotation, cache->outer_translation, f.rotation, f.translation) : 0.0;
         const double outer_skin = detail::outer_skin_for(std::min(a.length_scale, b.length_scale));
         if (outer_here && outer_motion + cache->skin <= cache->outer_skin) {
           out.stats.from_candidate_cache = true;  // no traversal
-        } else if (cache->skin > 0.5 * outer_skin) {
-          cache->outer_skin = 0, cache->outer.clear(), cache->outer_gaps.clear();  // too fast for one: a traversal per list
+        } else if (cache->skin > 0.5 * outer_skin || overflowed) {
+          // Too fast for one, or its outer list would be dropped again: a traversal per list.
+          if (!overflowed) cache->outer_skin = 0;
+          cache->outer.clear(), cache->outer_gaps.clear();
         } else {
           cache->outer.clear(), cache->outer_gaps.clear();
           cache->outer_a = &a, cache->outer_b = &b, cache->outer_margin = o.margin;
@@ -511,7 +517,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
           q.record = &cache->outer, q.record_gaps = &cache->outer_gaps, q.defer_exact = true;
           q.run();
           outer_motion = 0;
-          if (cache->outer.size() > detail::kMaxCachedCandidates) cache->outer_skin = 0, cache->outer.clear(), cache->outer_gaps.clear();
+          if (cache->outer.size() > detail::kMaxCachedCandidates) cache->outer_skin = -1, cache->outer.clear(), cache->outer_gaps.clear();
         }
         q.node_sep = sep + cache->skin;
         q.record = &cache->candidates, q.record_gaps = &cache->gaps, q.defer_exact = false;

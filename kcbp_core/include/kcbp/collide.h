@@ -169,7 +169,7 @@ struct CandidateCache {
   std::vector<float> outer_gaps;
   const MeshBvh* outer_a = nullptr;
   const MeshBvh* outer_b = nullptr;
-  double outer_margin = -1, outer_skin = 0;  // outer_skin 0: no outer list
+  double outer_margin = -1, outer_skin = 0;  // outer_skin 0: no outer list; -1: this pair's was too long to keep, none is made
   glm::dmat3 outer_rotation{1.0};
   glm::dvec3 outer_translation{0.0};
   bool valid = false;    // the list above holds for a, b, margin (and primitive) at rotation, translation
