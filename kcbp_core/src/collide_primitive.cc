@@ -128,8 +128,10 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     if (o.want_pairs) out.pairs.push_back({static_cast<int32_t>(tid), -1});
     return o.boolean_only;
   };
-  // A leaf's triangles; true when a boolean query may stop.
-  auto leaf = [&](const BvhNode& n) {
+  // A leaf's triangles; true when a boolean query may stop. For a sphere, `gap` (when given) gets
+  // a lower bound on the distance from the sphere to each of the leaf's triangles (exact where the
+  // closest point was computed; never lowered by a zero-area triangle, which never touches).
+  auto leaf = [&](const BvhNode& n, double* gap = nullptr) {
     for (uint32_t j = n.first; j < n.first + n.count; ++j) {
       const uint32_t tid = a.leaf_triangles[j];
       const dvec3 nt_a = a.triangle_normals[tid];
@@ -140,9 +142,14 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
         // Rotation-invariant, so in A's frame: the triangle's point nearest the centre decides
         // (measured: a third of ball_bowl's query went to the general path's frame change,
         // culls and SDF minimisation, which end at this same point for a sphere).
-        if (std::abs(glm::dot(nt_a, center - ta.v[0])) > radius + o.margin) continue;  // the plane alone is too far
+        const double plane = std::abs(glm::dot(nt_a, center - ta.v[0]));
+        if (plane > radius + o.margin) {  // the plane alone is too far
+          if (gap) *gap = std::min(*gap, plane - radius);
+          continue;
+        }
         const dvec3 c = closest_on_triangle(center, ta), v = center - c;
         const double len = glm::length(v), dist = len - radius;
+        if (gap) *gap = std::min(*gap, dist);
         if (dist > o.margin) continue;
         if (dist <= 0 && touches(tid)) return true;
         Contact ct;
@@ -201,7 +208,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
     return false;
   };
   // Returns true when a boolean query may stop.
-  auto traverse = [&](double skin, std::vector<std::pair<uint32_t, uint32_t>>* record) {
+  // With `record`, the leaves reached are listed (and for a sphere, each one's gap in `record_gaps`).
+  auto traverse = [&](double skin, std::vector<std::pair<uint32_t, uint32_t>>* record, std::vector<float>* record_gaps) {
     uint32_t stack[130];  // depth <= 64
     int top = 0;
     stack[top++] = 0;
@@ -215,6 +223,12 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
         continue;
       }
       if (record) record->push_back({i, 0});
+      if (record && sphere) {
+        double gap = INFINITY;
+        leaf(n, &gap);  // lists are made by full queries only: nothing stops early
+        record_gaps->push_back(std::nextafter(float(gap), -INFINITY));  // rounded down: still a lower bound
+        continue;
+      }
       if (leaf(n)) return true;
     }
     return false;
@@ -230,15 +244,21 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       // A sphere's listed leaves go straight to their triangles, whose own plane and closest-point
       // tests reject what the node test would have (it is conservative: a leaf it culls holds no
       // triangle within the margin of the sphere, whose distance is exact), so the answer is the
-      // same; the node tests cost more than they saved on a resting sphere's few leaves.
-      for (const auto& entry : cache->candidates)
-        if (sphere || node_passes(entry.first, sep, cull_sep)) leaf(a.nodes[entry.first]);
+      // same; the node tests cost more than they saved on a resting sphere's few leaves. And a
+      // leaf whose triangles were all farther than sep when listed, by more than the sphere has
+      // moved since, holds none within the margin now: skipped (a ball resting in a bowl lists 91
+      // leaves, 285 triangles, and comes within sep of a few of them).
+      for (size_t c = 0; c < cache->candidates.size(); ++c) {
+        if (sphere && double(cache->gaps[c]) - use.motion > sep) continue;
+        if (sphere || node_passes(cache->candidates[c].first, sep, cull_sep)) leaf(a.nodes[cache->candidates[c].first]);
+      }
     } else {
       cache->a = &a, cache->b = nullptr, cache->margin = o.margin, cache->primitive = prim;
-      traverse(cache->skin, cache->skin > 0 ? &cache->candidates : nullptr);  // skin 0 (moving fast): plain, no list
+      if (cache->skin > 0) traverse(cache->skin, &cache->candidates, &cache->gaps);
+      else traverse(0.0, nullptr, nullptr);  // moving fast: plain, no list
       detail::list_made(*cache);
     }
-  } else if (traverse(0.0, nullptr)) {
+  } else if (traverse(0.0, nullptr, nullptr)) {
     if (memory) memory->count = 0;
     return 0;
   }

@@ -1,7 +1,8 @@
 // A query that runs a CandidateCache's leaf pairs gives what the plain query gives, bit for bit,
 // along trajectories of concave pairs in contact: resting (the list kept for good), drifting
 // slowly (kept for a while, new lists cut from the outer list) and jumping (remade every query),
-// with and without a margin; and the same for every primitive against a mesh.
+// with and without a margin; and the same for every primitive against a mesh (a resting sphere
+// skipping the listed leaves that its list found far from it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -357,6 +358,7 @@ TEST(CandidateCache, PrimitivesMatchThePlainQuery) {
           if (!r.contacts.empty() && r.contacts[0].dist < -0.005) break;
         }
         int hits = 0, with_contacts = 0;
+        long plain_tests = 0, listed_tests = 0;  // triangle tests of the queries answered from the list
         for (int i = 0; i < 120; ++i) {
           t += step * glm::dvec3(g(rng), g(rng), 0.3 * g(rng));
           const Pose pb = rotated(0.3 + 0.01 * std::sin(0.07 * i), {1, 2, 3}, t);
@@ -366,8 +368,14 @@ TEST(CandidateCache, PrimitivesMatchThePlainQuery) {
           expect_same(plain, cached, i);
           hits += cached.stats.from_candidate_cache;
           with_contacts += !plain.contacts.empty();
+          if (cached.stats.from_candidate_cache) plain_tests += plain.stats.triangle_tests, listed_tests += cached.stats.triangle_tests;
         }
         EXPECT_GT(with_contacts, 10);
+        if (prim.type == PrimitiveType::kSphere && step == 0.0) {
+          // A resting sphere's list skips the leaves it was listed far from: fewer triangle tests
+          // (measured: 0.62x the plain query's with margin 0, 0.77x with 0.01; 1.006x without).
+          EXPECT_LT(listed_tests, 0.9 * plain_tests);
+        }
         if (step == 0.0) {
           EXPECT_GT(hits, 60);
         }

@@ -157,7 +157,7 @@ struct CandidateCache {
   glm::dvec3 last_translation{0.0};
   double margin = -1, skin = 0;
   std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
-  std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed
+  std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed; a sphere's: on each leaf's
   // Mesh-mesh: per candidate, how many queries from the list found it apart, up to 2: the second
   // raises its gap to the exact distance it found (less the motion since listing).
   std::vector<uint8_t> measured;
