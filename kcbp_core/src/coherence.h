@@ -69,7 +69,7 @@ constexpr double kOversizedSkin = 4.0;
 // The skin of an outer list (CandidateCache::outer): kOuterSkin times the skin of a slow pair's
 // list (kMinSkin of the size), so that several lists are cut from it. Not more for faster pairs:
 // the bowls of bowl_stack falling into each other (skins of 1-2 mm) made outer lists of 200k
-// pairs from 100k node tests, and the step took 5% longer than with no outer lists.
+// pairs from 100k node tests, and their settling took 5-9% more instructions than with none.
 constexpr double kOuterSkin = 4.0;
 inline double outer_skin_for(double size) { return kOuterSkin * kMinSkin * size; }
 

@@ -246,8 +246,8 @@ int collide(const MeshBvh& a, const Pose& pose_a, const Primitive& prim, const P
       // triangle within the margin of the sphere, whose distance is exact), so the answer is the
       // same; the node tests cost more than they saved on a resting sphere's few leaves. And a
       // leaf whose triangles were all farther than sep when listed, by more than the sphere has
-      // moved since, holds none within the margin now: skipped (a ball resting in a bowl lists 91
-      // leaves, 285 triangles, and comes within sep of a few of them).
+      // moved since, holds none within the margin now: skipped (the ball resting in ball_bowl's
+      // bowl lists 91 leaves, 285 triangles, and now tests 73 of them).
       for (size_t c = 0; c < cache->candidates.size(); ++c) {
         if (sphere && double(cache->gaps[c]) - use.motion > sep) continue;
         if (sphere || node_passes(cache->candidates[c].first, sep, cull_sep)) leaf(a.nodes[cache->candidates[c].first]);

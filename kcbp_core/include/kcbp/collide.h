@@ -162,9 +162,10 @@ struct CandidateCache {
   // raises its gap to the exact distance it found (less the motion since listing).
   std::vector<uint8_t> measured;
   // Mesh-mesh: a wider list that new lists are cut from without a traversal (a Verlet list of
-  // the Verlet list): the pairs within margin + outer_skin (kOuterSkin times the list's skin) at
-  // the last traversal's pose, with each one's plane gap then. Cut from while B has moved less
-  // than outer_skin - skin since; only the traversal makes it, and clear() keeps it.
+  // the Verlet list), for a slow pair: the pairs within margin + outer_skin (coherence.h,
+  // outer_skin_for: four times a slow pair's skin) at the last traversal's pose, with each one's
+  // plane gap then. Cut from while B has moved less than outer_skin - skin since; only a
+  // traversal makes it, and clear() keeps it.
   std::vector<std::pair<uint32_t, uint32_t>> outer;
   std::vector<float> outer_gaps;
   const MeshBvh* outer_a = nullptr;
