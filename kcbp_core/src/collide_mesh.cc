@@ -424,6 +424,52 @@ struct Query {
   }
 };
 
+// A new list for the cache (its skin just set by use_cache) from this query. It is cut from the
+// outer list while B has moved less than the outer skin less this list's since; else a traversal
+// makes a new outer list first and the list is cut from that. A pair too fast for an outer list to
+// outlast two of its lists (skin above half the outer skin), or whose outer list was too long to
+// keep (over kMaxCachedCandidates: not tried again for the pair), makes its list by a traversal of
+// its own; skin 0 (moving fast): the plain query, and no list.
+void make_list(Query& q, CandidateCache& cache, double reach_b, QueryStats& stats) {
+  const MeshBvh &a = q.a, &b = q.b;
+  const double margin = q.o.margin, sep = q.sep;
+  if (cache.skin <= 0) {
+    q.run();
+    return;
+  }
+  const bool same_pair = cache.outer_a == &a && cache.outer_b == &b && cache.outer_margin == margin;
+  const bool outer_here = same_pair && cache.outer_skin > 0;
+  const bool overflowed = same_pair && cache.outer_skin < 0;  // this pair's last one was too long to keep
+  double outer_motion =
+      outer_here ? detail::motion_bound(reach_b, cache.outer_rotation, cache.outer_translation, q.f.rotation, q.f.translation) : 0.0;
+  const double outer_skin = detail::outer_skin_for(std::min(a.length_scale, b.length_scale));
+  if (outer_here && outer_motion + cache.skin <= cache.outer_skin) {
+    stats.from_candidate_cache = true;  // no traversal
+  } else if (cache.skin > 0.5 * outer_skin || overflowed) {
+    // Too fast for one, or its outer list would be dropped again: a traversal per list.
+    if (!overflowed) cache.outer_skin = 0;
+    cache.outer.clear(), cache.outer_gaps.clear();
+  } else {
+    cache.outer.clear(), cache.outer_gaps.clear();
+    cache.outer_a = &a, cache.outer_b = &b, cache.outer_margin = margin;
+    cache.outer_skin = outer_skin;
+    cache.outer_rotation = q.f.rotation, cache.outer_translation = q.f.translation;
+    q.node_sep = sep + cache.outer_skin;
+    q.record = &cache.outer, q.record_gaps = &cache.outer_gaps, q.defer_exact = true;
+    q.run();
+    outer_motion = 0;
+    if (cache.outer.size() > detail::kMaxCachedCandidates) cache.outer_skin = -1, cache.outer.clear(), cache.outer_gaps.clear();
+  }
+  q.node_sep = sep + cache.skin;
+  q.record = &cache.candidates, q.record_gaps = &cache.gaps, q.defer_exact = false;
+  if (cache.outer_skin > 0) {
+    q.bound(margin + cache.outer_skin - outer_motion);  // the pairs outside the outer list
+    q.run_outer(cache.outer, cache.outer_gaps, outer_motion);
+  } else {
+    q.run();  // no outer list (too fast, or too long to keep): the list from a traversal of its own
+  }
+}
+
 struct MeshQueryScratch {
   std::vector<IntersectPair> pairs;
   std::vector<NearPair> near;
@@ -490,46 +536,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion, use.lasting);
     } else {
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
-      if (cache->skin > 0) {
-        // The new list is cut from the outer list while B has moved less than the outer skin
-        // less this list's since; else a traversal makes a new outer list first and the list is
-        // cut from that. A pair too fast for an outer list to outlast two of its lists (skin
-        // above half the outer skin), or whose outer list was too long to keep (over
-        // kMaxCachedCandidates: not tried again for the pair), makes its list by a traversal
-        // of its own, as before.
-        const bool same_pair = cache->outer_a == &a && cache->outer_b == &b && cache->outer_margin == o.margin;
-        const bool outer_here = same_pair && cache->outer_skin > 0;
-        const bool overflowed = same_pair && cache->outer_skin < 0;  // this pair's last one was too long to keep
-        double outer_motion = outer_here ? detail::motion_bound(reach_b, cache->outer_rotation, cache->outer_translation, f.rotation, f.translation) : 0.0;
-        const double outer_skin = detail::outer_skin_for(std::min(a.length_scale, b.length_scale));
-        if (outer_here && outer_motion + cache->skin <= cache->outer_skin) {
-          out.stats.from_candidate_cache = true;  // no traversal
-        } else if (cache->skin > 0.5 * outer_skin || overflowed) {
-          // Too fast for one, or its outer list would be dropped again: a traversal per list.
-          if (!overflowed) cache->outer_skin = 0;
-          cache->outer.clear(), cache->outer_gaps.clear();
-        } else {
-          cache->outer.clear(), cache->outer_gaps.clear();
-          cache->outer_a = &a, cache->outer_b = &b, cache->outer_margin = o.margin;
-          cache->outer_skin = outer_skin;
-          cache->outer_rotation = f.rotation, cache->outer_translation = f.translation;
-          q.node_sep = sep + cache->outer_skin;
-          q.record = &cache->outer, q.record_gaps = &cache->outer_gaps, q.defer_exact = true;
-          q.run();
-          outer_motion = 0;
-          if (cache->outer.size() > detail::kMaxCachedCandidates) cache->outer_skin = -1, cache->outer.clear(), cache->outer_gaps.clear();
-        }
-        q.node_sep = sep + cache->skin;
-        q.record = &cache->candidates, q.record_gaps = &cache->gaps, q.defer_exact = false;
-        if (cache->outer_skin > 0) {
-          q.bound(o.margin + cache->outer_skin - outer_motion);  // the pairs outside the outer list
-          q.run_outer(cache->outer, cache->outer_gaps, outer_motion);
-        } else {
-          q.run();  // no outer list (too fast, or too long to keep): the list from a traversal of its own
-        }
-      } else {
-        q.run();  // skin 0 (moving fast): the plain query, and no list
-      }
+      make_list(q, *cache, reach_b, out.stats);
       detail::list_made(*cache);
     }
   } else {
