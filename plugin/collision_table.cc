@@ -103,6 +103,7 @@ int Collide(const mjModel* m, mjData* d, mjPreContact* con, int g1, int g2, mjtN
   options.margin = margin;
   options.max_contacts = cap;
   options.persist = config.persist;  // acts only with the pair's memory
+  options.track = config.track;      // the same
   // Per thread: scratch that keeps its capacity, and the coherence caches (coherence_cache.h: a
   // cached answer is exactly what the query would return).
   thread_local CollideResult result;

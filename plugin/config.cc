@@ -104,8 +104,10 @@ std::string InstanceConfig::BuildKey() const {
 std::string InstanceConfig::FullKey() const {
   char persist_text[32];
   std::snprintf(persist_text, sizeof persist_text, "%.17g", persist);  // exact: to_string's %f would merge 1e-7 with 0
+  char track_text[32];
+  std::snprintf(track_text, sizeof track_text, "%.17g", track);
   return name + "|" + BuildKey() + "|" + std::to_string(maxcontact) + "|" + std::to_string(vis_depth) + "|" +
-         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "") + "|" + persist_text + "|" + plane;
+         std::to_string(vis_geom) + "|" + (verbose ? "v" : "") + "|" + convex + "|" + (coherence ? "c" : "") + "|" + (memory ? "m" : "") + "|" + persist_text + "|" + plane + "|" + track_text;
 }
 
 bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::string* error) {
@@ -131,6 +133,7 @@ bool ReadConfig(const mjModel* m, int instance, InstanceConfig* config, std::str
   if (!f.Bool("memory", &config->memory)) return false;
   if (!f.Double("persist", 0.0, 1e-2, &config->persist)) return false;
   if (!f.Choice("plane", {"kcbp", "mujoco"}, &config->plane)) return false;
+  if (!f.Double("track", 0.0, 1e-2, &config->track)) return false;
   return true;
 }
 

@@ -9,10 +9,10 @@
 namespace kcbp::plugin {
 
 // Keys in the order MuJoCo's registration lists them. Unknown keys are MuJoCo's compile error.
-inline constexpr int kNumConfigKeys = 16;
+inline constexpr int kNumConfigKeys = 17;
 inline constexpr std::array<const char*, kNumConfigKeys> kConfigKeys = {
     "k", "keep", "grid", "leaf", "backend", "gl", "maxcontact", "vis_depth", "vis_geom", "verbose", "convex", "coherence",
-    "quality", "memory", "persist", "plane"};
+    "quality", "memory", "persist", "plane", "track"};
 
 struct InstanceConfig {
   std::string name;         // instance name from MJCF, used in every message
@@ -47,6 +47,11 @@ struct InstanceConfig {
   // than this fraction of its smaller shape's size since its contacts were found carries them
   // to the new pose instead of querying; 0 queries every step.
   double persist = 3e-5;
+  // Tracking (kcbp::CollideOptions::track): with the memory on, two meshes whose intersecting
+  // triangle pairs are those of the step that last generated their contacts, and which have moved
+  // less than this fraction of the smaller mesh's size since, measure their remembered contact
+  // vertices again instead of generating contacts afresh; 0 generates every step.
+  double track = 2e-4;
   // Plane pairs (a floor under a kcbp mesh): "kcbp" collides them with kcbp::collide_plane, whose
   // contacts the memory keeps; "mujoco" leaves them to MuJoCo's plane-mesh collision, which
   // re-chooses its four hull vertices every step.

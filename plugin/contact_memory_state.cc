@@ -1,6 +1,7 @@
 #include "contact_memory_state.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <glm/mat3x3.hpp>
@@ -106,6 +107,17 @@ void ReadMemory(const mjtNum* slot, bool a_is_lower, ContactMemory* memory) {
   memory->max_contacts = ReadIndex(slot[3]);  // -1 for a bad value: never a query's cap, so no persistence
   ReadPose(slot + kMemoryFoundAt, a_is_lower, &memory->rotation, &memory->translation);
   ReadPose(slot + kMemoryLast, a_is_lower, &memory->last_rotation, &memory->last_translation);
+  memory->generated = slot[kMemoryGenerated] == (a_is_lower ? 1 : 2);
+  memory->pair_set = 0;
+  if (memory->generated) {
+    // Each half was written as an integer below 2^32: exact in a double; anything else is no fingerprint.
+    const mjtNum hi = slot[kMemoryGenerated + 1], lo = slot[kMemoryGenerated + 2];
+    if (hi >= 0 && hi < 4294967296.0 && lo >= 0 && lo < 4294967296.0 && hi == std::floor(hi) && lo == std::floor(lo))
+      memory->pair_set = (static_cast<uint64_t>(hi) << 32) | static_cast<uint64_t>(lo);
+    else
+      memory->generated = false;
+    ReadPose(slot + kMemoryGeneratedAt, a_is_lower, &memory->generated_rotation, &memory->generated_translation);
+  }
   for (int k = 0; k < memory->count; ++k) {
     const mjtNum* e = slot + kMemoryHeader + kMemoryPerContact * k;
     const glm::dvec3 p_lower(e[0], e[1], e[2]), p_higher(e[3], e[4], e[5]), n_lower(e[6], e[7], e[8]);
@@ -134,6 +146,12 @@ void WriteMemory(const ContactMemory& memory, bool a_is_lower, mjtNum* slot) {
   slot[3] = memory.max_contacts;
   WritePose(memory.rotation, memory.translation, a_is_lower, slot + kMemoryFoundAt);
   WritePose(memory.last_rotation, memory.last_translation, a_is_lower, slot + kMemoryLast);
+  if (memory.generated) {
+    slot[kMemoryGenerated] = a_is_lower ? 1 : 2;
+    slot[kMemoryGenerated + 1] = static_cast<mjtNum>(memory.pair_set >> 32);
+    slot[kMemoryGenerated + 2] = static_cast<mjtNum>(memory.pair_set & 0xffffffffu);
+    WritePose(memory.generated_rotation, memory.generated_translation, a_is_lower, slot + kMemoryGeneratedAt);
+  }
   for (int k = 0; k < memory.count; ++k) {
     const glm::dvec3& lower = a_is_lower ? memory.in_a[k] : memory.in_b[k];
     const glm::dvec3& higher = a_is_lower ? memory.in_b[k] : memory.in_a[k];

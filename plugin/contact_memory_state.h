@@ -28,7 +28,13 @@ namespace kcbp::plugin {
 // (Contact::vert_a, vert_b) (kcbp::ContactMemory, persistence included).
 inline constexpr int kMemoryFoundAt = 4;   // where the pose the contacts were found at starts
 inline constexpr int kMemoryLast = 19;     // where the pose at the pair's last query starts
-inline constexpr int kMemoryHeader = 34;
+// Then tracking's generation (kcbp::ContactMemory::generated): 1 or 2 where set, by a query whose
+// A was the lower geom (1) or the higher (2); its pair fingerprint as two 32-bit halves; and the
+// pose then (15 numbers). The fingerprint lists triangle pairs as (A's, B's), so a query whose A is
+// the other geom does not track from it.
+inline constexpr int kMemoryGenerated = 34;
+inline constexpr int kMemoryGeneratedAt = 37;
+inline constexpr int kMemoryHeader = 52;
 inline constexpr int kMemoryPerContact = 14;
 inline constexpr int kMemorySlotSize = kMemoryHeader + kMemoryPerContact * ContactMemory::kMax;
 // Pairs with a memory per instance: beyond these (in geom order), pairs reduce afresh every step.

@@ -30,7 +30,7 @@ TEST_F(ConfigTest, EveryKeyAcceptsAGoodValue) {
       <config key="leaf" value="8"/> <config key="backend" value="cpu"/> <config key="gl" value="auto"/>
       <config key="maxcontact" value="2"/> <config key="vis_depth" value="3"/>
       <config key="vis_geom" value="1"/> <config key="verbose" value="0"/> <config key="memory" value="true"/>
-      <config key="persist" value="1e-4"/> <config key="plane" value="mujoco"/>)"),
+      <config key="persist" value="1e-4"/> <config key="plane" value="mujoco"/> <config key="track" value="1e-3"/>)"),
                              &error);
   EXPECT_TRUE(m) << error;
 }
@@ -74,7 +74,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadValue{"persist", "0.1", "a number in [0, 0.01]"},
                       BadValue{"persist", "nan", "a number in [0, 0.01]"},
                       BadValue{"persist", "1e-5x", "a number in [0, 0.01]"},
-                      BadValue{"plane", "exact", "one of kcbp, mujoco"}));
+                      BadValue{"plane", "exact", "one of kcbp, mujoco"},
+                      BadValue{"track", "-1e-4", "a number in [0, 0.01]"},
+                      BadValue{"track", "inf", "a number in [0, 0.01]"},
+                      BadValue{"track", "2e-4m", "a number in [0, 0.01]"}));
 
 TEST_F(ConfigTest, UnknownKeyIsMujocosCompileError) {
   EXPECT_NE(CompileError(TorusBallXml(R"(<config key="kk" value="1"/>)")), "");

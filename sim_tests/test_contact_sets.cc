@@ -208,6 +208,26 @@ TEST_F(ContactSetTest, SavedStateContinuesIdenticallyElsewhere) {
   ExpectSavedStateContinues(m.get(), a.get(), b.get());  // at rest: most steps carried (persistence)
 }
 
+// Tracking (config `track`, on by default): the settling bowl stack measures its remembered
+// vertices again at most steps instead of generating contacts (its trajectory differs from
+// track 0's), and the generation tracking follows lives in plugin_state too: a state saved while
+// the bowls settle continues bit for bit elsewhere.
+TEST_F(ContactSetTest, TrackedStateContinuesIdenticallyElsewhere) {
+  ModelPtr m = Scene("bowl_stack.xml");
+  std::string error;
+  ModelPtr off = LoadSceneWithConfig("bowl_stack.xml", "track", "0", &error);
+  ASSERT_TRUE(m);
+  ASSERT_TRUE(off) << error;
+  DataPtr a(mj_makeData(m.get())), b(mj_makeData(m.get())), c(mj_makeData(off.get()));
+  while (a->time < 0.8) mj_step(m.get(), a.get());
+  while (c->time < 0.8) mj_step(off.get(), c.get());
+  bool differs = false;
+  for (int i = 0; i < m->nq; ++i) differs = differs || a->qpos[i] != c->qpos[i];
+  EXPECT_TRUE(differs) << "tracking acts: the contacts differ from generated ones within the motion";
+  while (b->time < 0.5) mj_step(m.get(), b.get());
+  ExpectSavedStateContinues(m.get(), a.get(), b.get());
+}
+
 // mj_forward reads the memory and leaves it as it was; mj_resetData clears it.
 TEST_F(ContactSetTest, ForwardLeavesTheMemoryAndResetClearsIt) {
   ModelPtr m = Scene("ball_torus.xml");

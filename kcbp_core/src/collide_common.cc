@@ -64,6 +64,7 @@ void check_options(const CollideOptions& o, const char* what) {
   if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InputError(w + ": margin must be finite and >= 0, got " + std::to_string(o.margin));
   if (o.max_contacts < 1) throw InputError(w + ": max_contacts must be >= 1, got " + std::to_string(o.max_contacts));
   if (!(o.persist >= 0) || !std::isfinite(o.persist)) throw InputError(w + ": persist must be finite and >= 0, got " + std::to_string(o.persist));
+  if (!(o.track >= 0) || !std::isfinite(o.track)) throw InputError(w + ": track must be finite and >= 0, got " + std::to_string(o.track));
 }
 
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,

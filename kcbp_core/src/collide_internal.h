@@ -111,4 +111,13 @@ bool remembered_contacts(const std::vector<ContactCandidate>& candidates, int ma
 bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Pose& pose_a, const RelativePose& f,
                         double reach, double size, CollideResult& out);
 
+// Tracking (CollideOptions::track, kcbp/collide.h: ContactMemory). A fingerprint of the
+// intersecting triangle pairs, in their order; then, where the memory's contacts may be tracked
+// at pose f (the same fingerprint, B within o.track x size of the pose that generated them, each
+// a vertex still inside the other mesh), writes them measured again into out (world frame) and
+// the memory, and returns true. contact_memory.cc.
+uint64_t pair_set_fingerprint(const std::vector<IntersectPair>& pairs);
+bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const Pose& pose_a, const CollideOptions& o,
+                      uint64_t pair_set, double reach, double size, ContactMemory* memory, CollideResult& out);
+
 }  // namespace kcbp::detail

@@ -549,7 +549,11 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     if (memory) memory->count = 0;
     return 0;
   }
-  if (!pairs.empty()) {
+  const double size = std::min(a.length_scale, b.length_scale);
+  const uint64_t pair_set = memory && o.track > 0 && !pairs.empty() ? detail::pair_set_fingerprint(pairs) : 0;
+  if (!pairs.empty() && detail::tracked_contacts(a, b, f, pose_a, o, pair_set, reach_b, size, memory, out)) {
+    // The remembered contacts, measured again: no contact generation.
+  } else if (!pairs.empty()) {
     detail::penetration_candidates(a, b, f, pairs, cands, memory);
   } else {
     for (const auto& p : near) {
@@ -563,8 +567,13 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       cands.push_back(c);  // one patch: the reduction spreads them
     }
   }
-  detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out, f,
-                          std::min(a.length_scale, b.length_scale), memory);
+  if (!out.stats.tracked) {
+    detail::finish_contacts(cands, pose_a, o, 1e-6 * std::max(a.length_scale, b.length_scale), out, f, size, memory);
+    if (memory) {  // tracking may follow generated penetration contacts only
+      memory->generated = o.track > 0 && !pairs.empty() && memory->count > 0;
+      memory->pair_set = pair_set, memory->generated_rotation = f.rotation, memory->generated_translation = f.translation;
+    }
+  }
   // Less the double rounding of the triangle-level bounds.
   if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
   if (cache && !o.boolean_only) {

@@ -123,3 +123,78 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
 }
 
 }  // namespace kcbp::detail
+
+namespace kcbp::detail {
+
+uint64_t pair_set_fingerprint(const std::vector<IntersectPair>& pairs) {
+  uint64_t h = 0x9e3779b97f4a7c15ull ^ pairs.size();
+  for (const IntersectPair& p : pairs) {  // a 64-bit mix per pair (splitmix64's finaliser)
+    h ^= (static_cast<uint64_t>(p.ta) << 32) | p.tb;
+    h ^= h >> 30, h *= 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 27, h *= 0x94d049bb133111ebull;
+    h ^= h >> 31;
+  }
+  return h;
+}
+
+// Tracking. Why the same intersecting pairs: the region of B's vertices inside A is bounded by the
+// intersection curve, which runs through exactly those triangle pairs; while they stay the same
+// and the motion is small, the region holds the same vertices, and the remembered ones (the
+// deepest and the spread, as generated) stay the deepest within the motion. Each is checked all
+// the same: its ray must leave the other mesh (a first hit on a face turned along the ray can only
+// come from inside a closed mesh), and reach no farther than its last depth allows for the
+// motion; any failure generates afresh.
+bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const Pose& pose_a, const CollideOptions& o,
+                      uint64_t pair_set, double reach, double size, ContactMemory* memory, CollideResult& out) {
+  if (!memory || !(o.track > 0) || o.boolean_only || o.want_pairs) return false;
+  if (!memory->generated || memory->pair_set != pair_set || memory->count < 2 || memory->count > ContactMemory::kMax) return false;
+  if (memory->margin != o.margin || memory->max_contacts != o.max_contacts) return false;
+  const double motion = motion_bound(reach, memory->generated_rotation, memory->generated_translation, f.rotation, f.translation);
+  if (!(motion <= o.track * size)) return false;
+  const glm::dmat3 rt = glm::transpose(f.rotation);
+  Contact found[ContactMemory::kMax];
+  const int count = memory->count;
+  for (int k = 0; k < count; ++k) {
+    const bool of_b = memory->vert_b[k] >= 0;
+    if (of_b == (memory->vert_a[k] >= 0) || !(memory->dist[k] < 0)) return false;  // a vertex of one side, inside
+    const glm::dvec3& n = memory->normal[k];
+    const double t_max = 2 * -memory->dist[k] + 4 * motion + 1e-6 * size;
+    int32_t hit = -1;
+    Contact& c = found[k];
+    c.normal = n;
+    if (of_b) {  // B's vertex inside A: exit A along +n
+      const auto v = static_cast<uint32_t>(memory->vert_b[k]);
+      if (v >= b.vertices.size()) return false;
+      const glm::dvec3 p = f.apply(b.vertices[v]);
+      const double t = ray_cast(a, p, n, t_max, &hit, memory->tri_a[k]);
+      if (t < 0 || hit < 0 || !(glm::dot(a.triangle_normals[hit], n) > 0)) return false;
+      c.pos = p + n * (0.5 * t), c.dist = -t, c.tri_a = hit, c.vert_b = memory->vert_b[k];
+    } else {  // A's vertex inside B: exit B along -n, cast in B's frame
+      const auto v = static_cast<uint32_t>(memory->vert_a[k]);
+      if (v >= a.vertices.size()) return false;
+      const glm::dvec3 p = a.vertices[v], exit_b = rt * -n;
+      const double t = ray_cast(b, f.apply_inverse(p), exit_b, t_max, &hit, memory->tri_b[k]);
+      if (t < 0 || hit < 0 || !(glm::dot(b.triangle_normals[hit], exit_b) > 0)) return false;
+      c.pos = p - n * (0.5 * t), c.dist = -t, c.tri_b = hit, c.vert_a = memory->vert_a[k];
+    }
+  }
+  out.contacts.assign(found, found + count);
+  std::sort(out.contacts.begin(), out.contacts.end(), deeper_contact);
+  for (int k = 0; k < count; ++k) {  // the memory as a generating query leaves it, its generation kept
+    const Contact& c = out.contacts[k];
+    memory->in_a[k] = c.pos, memory->in_b[k] = f.apply_inverse(c.pos);
+    memory->normal[k] = c.normal, memory->dist[k] = c.dist, memory->tri_a[k] = c.tri_a, memory->tri_b[k] = c.tri_b;
+    memory->vert_a[k] = c.vert_a, memory->vert_b[k] = c.vert_b;
+  }
+  memory->posed = true, memory->rotation = f.rotation, memory->translation = f.translation;
+  memory->last_rotation = f.rotation, memory->last_translation = f.translation;
+  for (Contact& c : out.contacts) {
+    c.pos = pose_a.rotation * c.pos + pose_a.translation;
+    c.normal = pose_a.rotation * c.normal;
+  }
+  out.intersect = true;
+  out.stats.tracked = true;
+  return true;
+}
+
+}  // namespace kcbp::detail

@@ -373,6 +373,114 @@ TEST(Contacts, PersistenceCarriesASlowPairsContactsWithinTheTolerance) {
   EXPECT_EQ(r.contacts.size(), found.contacts.size());
 }
 
+// Tracking (CollideOptions::track): while the intersecting pairs stay those of the generating
+// query and the pair has moved less than track x size since, the remembered vertices are measured
+// again: the vertices a generation from the same memory keeps, at its depths to within the turn
+// of its normal; anything else generates afresh.
+TEST(Contacts, TrackingMeasuresTheRememberedVerticesAgainWhileThePairsStay) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.7), {});
+  CollideOptions o;
+  o.track = 2e-4;
+  const double size = std::min(torus->length_scale, ball->length_scale);
+  const glm::dvec3 rest(0.003, 0, std::sqrt((1.1 - 0.004) * (1.1 - 0.004) - 1));
+  ContactMemory memory;
+  CollideResult found, r, fresh;
+  CollideOptions want_pairs = o;
+  want_pairs.want_pairs = true;
+  collide(*torus, Pose{}, *ball, at(rest), want_pairs, found);
+  collide(*torus, Pose{}, *ball, at(rest), o, r, nullptr, &memory);
+  ASSERT_EQ(r.contacts.size(), 4u);
+  EXPECT_FALSE(r.stats.tracked);
+  EXPECT_TRUE(memory.generated);
+  // Lifted a little at a time: tracked while the pairs are the same, each contact then what a
+  // generation from the same memory finds (with tracking off), and a fresh query within 2x the motion.
+  int tracked = 0;
+  double turn = 0, depth = 0, shift = 0;
+  for (int i = 1; i <= 20; ++i) {
+    const glm::dvec3 pose = rest + glm::dvec3(0, 0, 2e-7 * size * i);
+    CollideResult listed;
+    collide(*torus, Pose{}, *ball, at(pose), want_pairs, listed);
+    ContactMemory before = memory;
+    collide(*torus, Pose{}, *ball, at(pose), o, r, nullptr, &memory);
+    EXPECT_EQ(r.stats.tracked, listed.pairs == found.pairs) << i;
+    if (!r.stats.tracked) {
+      found = listed;
+      continue;
+    }
+    ++tracked;
+    CollideOptions generate = o;
+    generate.track = 0;
+    collide(*torus, Pose{}, *ball, at(pose), generate, fresh, nullptr, &before);
+    ASSERT_EQ(fresh.contacts.size(), r.contacts.size()) << i;
+    // The same vertices; the generation's normal (here the patch's mean, which moves with the
+    // pose) turns a little where the tracked one stays, so depths and points agree to that.
+    for (size_t k = 0; k < r.contacts.size(); ++k) {
+      EXPECT_EQ(r.contacts[k].vert_a, fresh.contacts[k].vert_a) << i;
+      EXPECT_EQ(r.contacts[k].vert_b, fresh.contacts[k].vert_b) << i;
+      turn = std::max(turn, glm::length(r.contacts[k].normal - fresh.contacts[k].normal));
+      depth = std::max(depth, std::abs(r.contacts[k].dist - fresh.contacts[k].dist));
+      shift = std::max(shift, glm::length(r.contacts[k].pos - fresh.contacts[k].pos));
+    }
+  }
+  EXPECT_GE(tracked, 10);
+  // Measured: a turn of 2.1e-4, depths and points within 3% and 4% of the 9.7e-6 lift.
+  const double lifted = 2e-7 * size * 20;
+  EXPECT_LT(turn, 1e-3);
+  EXPECT_LT(depth, 0.1 * lifted);
+  EXPECT_LT(shift, 0.1 * lifted);
+  // Past the tolerance since the generation (a tolerance far below this motion): generated.
+  const glm::dvec3 last = rest + glm::dvec3(0, 0, 2e-7 * size * 20);
+  CollideOptions tight = o;
+  tight.track = 1e-9;
+  ContactMemory copy = memory;
+  collide(*torus, Pose{}, *ball, at(last + glm::dvec3(0, 0, 1e-8 * size)), tight, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  // A remembered normal turned round: its ray leaves the torus beyond the depth the motion
+  // allows (the far side of the tube): generated.
+  copy = memory;
+  copy.normal[0] = -copy.normal[0];
+  collide(*torus, Pose{}, *ball, at(last), o, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  ASSERT_FALSE(r.contacts.empty());
+  // A remembered vertex of the torus outside the ball, allowed a deep ray: its ray along the
+  // contact's normal (into the ball) enters the ball first, so the vertex is not inside: generated.
+  copy = memory;
+  ASSERT_GE(copy.vert_a[0], 0);  // the deepest contact is a torus vertex inside the ball
+  const glm::dvec3 centre = last, d = -copy.normal[0];  // the ray the tracked query casts: B to A
+  int32_t outside = -1;
+  for (uint32_t v = 0; v < torus->vertices.size() && outside < 0; ++v) {
+    const glm::dvec3 p = torus->vertices[v];
+    const glm::dvec3 w = p - centre;
+    const double bq = glm::dot(w, d), cq = glm::dot(w, w) - 0.69 * 0.69;  // meets a sphere inside the ball's faces
+    if (glm::length(w) > 0.75 && bq < 0 && bq * bq - cq > 0) outside = static_cast<int32_t>(torus->weld[v]);
+  }
+  ASSERT_GE(outside, 0);
+  copy.vert_a[0] = outside, copy.dist[0] = -2.0;
+  collide(*torus, Pose{}, *ball, at(last), o, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  // Another margin, the pairs asked for, or tracking off: generated.
+  copy = memory;
+  CollideOptions wider = o;
+  wider.margin = 1e-3;
+  collide(*torus, Pose{}, *ball, at(last), wider, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  copy = memory;
+  collide(*torus, Pose{}, *ball, at(last), want_pairs, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  copy = memory;
+  CollideOptions off = o;
+  off.track = 0;
+  collide(*torus, Pose{}, *ball, at(last), off, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  EXPECT_FALSE(copy.generated);
+  // Moved on by a tenth of the ball's radius: other pairs, generated.
+  copy = memory;
+  collide(*torus, Pose{}, *ball, at(last + glm::dvec3(0.07, 0, -0.02)), o, r, nullptr, &copy);
+  EXPECT_FALSE(r.stats.tracked);
+  EXPECT_TRUE(copy.generated);
+}
+
 // A mesh against a plane: its vertices within the margin, midway to the plane, normal from the
 // mesh into the plane; a tilted plane; apart; and the ring of equally deep vertices a torus lying
 // on the plane stands on keeps one set with a memory under jitter (and changes it without).

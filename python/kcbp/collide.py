@@ -41,7 +41,7 @@ def pose(p):
 
 
 def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, boolean_only=False, cache=None, memory=None,
-            persist=0.0):
+            persist=0.0, track=0.0):
     """Contacts between kcbp.Mesh `mesh_a` and `b` (a kcbp.Mesh or kcbp.Primitive) at the given poses.
 
     Returns kcbp.Contacts: pos (n, 3), normal (n, 3) from A to B, dist (n,) (negative when
@@ -59,7 +59,12 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
 
     persist: with a memory, a pair that has moved slowly and less than this fraction of the smaller
     shape's size since its (two or more) remembered contacts were found gets them carried to the
-    new pose instead of a query (stats["from_memory"]); the plugin's default is 3e-5, 0 is off."""
+    new pose instead of a query (stats["from_memory"]); the plugin's default is 3e-5, 0 is off.
+
+    track: with a memory, between two meshes: while their intersecting triangle pairs are those of
+    the query that last generated the contacts and the pair has moved less than this fraction of
+    the smaller shape's size since, the remembered contact vertices are measured again instead of
+    contacts generated afresh (stats["tracked"]); the plugin's default is 2e-4, 0 is off."""
     if cache is not None and not isinstance(cache, _ext.Cache):
         raise TypeError(f"collide: cache must be a kcbp.Cache or None, got {type(cache).__name__}")
     if memory is not None and not isinstance(memory, _ext.ContactMemory):
@@ -67,7 +72,8 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
     ra, ta = pose(pose_a)
     rb, tb = pose(pose_b)
     return _ext._collide(mesh_a, ra, ta, b, rb, tb, _number("margin", margin, float), _number("max_contacts", max_contacts, int),
-                         bool(pairs), bool(boolean_only), cache, memory, _number("persist", persist, float))
+                         bool(pairs), bool(boolean_only), cache, memory, _number("persist", persist, float),
+                         _number("track", track, float))
 
 
 def collide_plane(mesh_a, pose_a, pose_plane, margin=0.0, max_contacts=4, memory=None, persist=0.0):

@@ -160,6 +160,7 @@ void bind_collide(nb::module_& m) {
           d["gjk_calls"] = c.r.stats.gjk_calls;
           d["from_cache"] = c.r.stats.from_candidate_cache;
           d["from_memory"] = c.r.stats.from_contact_memory;
+          d["tracked"] = c.r.stats.tracked;
           return d;
         })
       .def("__repr__", [](const PyContacts& c) { return "<kcbp.Contacts n=" + std::to_string(c.r.contacts.size()) + ">"; });
@@ -198,10 +199,11 @@ void bind_collide(nb::module_& m) {
   m.def("_collide",
         [](const PyMesh& a, const Mat3& rot_a, const Vec3& pos_a, std::variant<const PyMesh*, const Primitive*> b,
            const Mat3& rot_b, const Vec3& pos_b, double margin, int max_contacts, bool pairs, bool boolean_only, PyCache* cache,
-           PyMemory* memory, double persist) {
+           PyMemory* memory, double persist, double track) {
           const Pose pa = to_pose(rot_a, pos_a, "pose_a");
           const Pose pb = to_pose(rot_b, pos_b, "pose_b");
           CollideOptions o = options_of(margin, max_contacts, persist);
+          o.track = track;
           o.want_pairs = pairs;
           o.boolean_only = boolean_only;
           auto out = std::make_unique<PyContacts>();
@@ -233,7 +235,7 @@ void bind_collide(nb::module_& m) {
         nb::arg("mesh_a"), nb::arg("rot_a"), nb::arg("pos_a"), nb::arg("b"), nb::arg("rot_b"), nb::arg("pos_b"),
         nb::arg("margin") = 0.0, nb::arg("max_contacts") = 4, nb::arg("pairs") = false, nb::arg("boolean_only") = false,
         nb::arg("cache").none() = nb::none(), nb::arg("memory").none() = nb::none(), nb::arg("persist") = 0.0,
-        nb::rv_policy::take_ownership);
+        nb::arg("track") = 0.0, nb::rv_policy::take_ownership);
 
   m.def("_collide_plane",
         [](const PyMesh& a, const Mat3& rot_a, const Vec3& pos_a, const Mat3& rot_p, const Vec3& pos_p, double margin,

@@ -206,6 +206,34 @@ def test_persistence_carries_a_slow_pairs_contacts_and_queries_beyond_the_tolera
         kcbp.collide(ring, None, ball, at(0), memory=memory, persist="lots")
 
 
+def test_tracking_measures_the_remembered_vertices_while_the_pairs_stay():
+    """With track, a ball creeping on the ring keeps its contact vertices, measured again (as deep as
+    a fresh query finds them, to within the creep), while its intersecting pairs stay those of the
+    query that generated them; other pairs generate afresh."""
+    ring, ball, seat = _ring_and_ball()
+    memory = kcbp.ContactMemory()
+    at = lambda x: ([seat - 0.0003 + x, 0.0003, 0], [1, 0, 0, 0])
+    first = kcbp.collide(ring, None, ball, at(0), memory=memory, track=2e-4)
+    assert len(first) == 4 and not first.stats["tracked"]
+    pairs0 = kcbp.collide(ring, None, ball, at(0), pairs=True).pairs
+    tracked = 0
+    for i in range(1, 30):
+        x = i * 2e-8
+        r = kcbp.collide(ring, None, ball, at(x), memory=memory, track=2e-4)
+        same = np.array_equal(kcbp.collide(ring, None, ball, at(x), pairs=True).pairs, pairs0)
+        assert r.stats["tracked"] == same
+        if not same:
+            break
+        tracked += 1
+        assert sorted(r.vert_a.tolist()) == sorted(first.vert_a.tolist()) and sorted(r.vert_b.tolist()) == sorted(first.vert_b.tolist())
+        assert abs(r.dist[0] - kcbp.collide(ring, None, ball, at(x)).dist[0]) < 2 * x
+    assert tracked >= 5
+    moved = kcbp.collide(ring, None, ball, at(3e-4), memory=memory, track=2e-4)
+    assert not moved.stats["tracked"] and len(moved) > 0
+    with pytest.raises(ValueError, match="track must be finite and >= 0"):
+        kcbp.collide(ring, None, ball, at(0), memory=memory, track=float("nan"))
+
+
 def test_collide_plane_gives_the_vertices_below_a_plane_and_a_memory_keeps_them(cube):
     """The cube 0.01 below the plane z = 0 (its bottom face's four corners), a tilted plane, apart,
     and a ContactMemory that keeps the set along a jitter."""

@@ -110,6 +110,12 @@ struct CollideOptions {
   // to A since the query that found the remembered contacts (and slowly), answer from them
   // (ContactMemory below) instead of querying; 0 queries every time.
   double persist = 0.0;
+  // Mesh against mesh, with a ContactMemory: while the intersecting triangle pairs are the very
+  // ones of the query that last generated the contacts, B has moved less than track x the
+  // smaller shape's size relative to A since then, and every remembered contact is a vertex
+  // inside the other mesh, the contacts are the remembered vertices measured again at this pose
+  // (ContactMemory below: tracking) instead of generated afresh; 0 generates every time.
+  double track = 0.0;
 };
 
 struct QueryStats {
@@ -118,6 +124,7 @@ struct QueryStats {
   bool from_candidate_cache = false;  // the query ran the candidates of a CandidateCache, no traversal
                                       // (or, with no node test at all, answered from its certificate of a pair apart)
   bool from_contact_memory = false;   // the contacts are a ContactMemory's, carried to this pose (CollideOptions::persist)
+  bool tracked = false;               // the contacts are a ContactMemory's vertices, measured again (CollideOptions::track)
 };
 
 struct CollideResult {
@@ -207,6 +214,17 @@ struct CandidateCache {
 // normal. Exact to first order in the motion; what it misses is a contact that a fresh query
 // would add, no deeper than persist x size, and the turn of a curved contact's normal within the
 // tolerance (contact_memory.cc: why one contact is never carried).
+//
+// Tracking (CollideOptions::track > 0, mesh against mesh): the memory also holds a fingerprint of
+// the intersecting triangle pairs and the pose at the query that last generated its contacts
+// from scratch. A later query finds its intersecting pairs as always; where they are the same
+// pairs, B has moved less than track x the smaller size since that generation, and each of two
+// or more remembered contacts is a vertex inside the other mesh, each contact is that vertex
+// measured again: its ray along the remembered normal to the other surface, at this pose, must
+// leave that surface through a face turned along the ray (the vertex is still inside). Its depth
+// and point are exact for that vertex and normal; what it leaves out is a vertex that has since
+// become deeper than the remembered ones, by at most twice the motion, and the turn of the
+// thinnest normal within it. Any other case generates afresh.
 struct ContactMemory {
   static constexpr int kMax = 8;  // contacts remembered (MuJoCo's mesh caps are 4 and 5)
   int count = 0;
@@ -224,6 +242,10 @@ struct ContactMemory {
   glm::dvec3 last_translation{0.0};
   double margin = 0;
   int max_contacts = 0;
+  bool generated = false;    // the fields below hold the query that last generated contacts (tracking)
+  uint64_t pair_set = 0;     // its intersecting triangle pairs' fingerprint (detail::pair_set_fingerprint)
+  glm::dmat3 generated_rotation{1.0};  // B in A's frame then
+  glm::dvec3 generated_translation{0.0};
 };
 
 // Returns the number of contacts. A non-finite pose gives no contacts and throws InputError.
