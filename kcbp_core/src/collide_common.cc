@@ -67,22 +67,24 @@ void check_options(const CollideOptions& o, const char* what) {
   if (!(o.track >= 0) || !std::isfinite(o.track)) throw InputError(w + ": track must be finite and >= 0, got " + std::to_string(o.track));
 }
 
+void remember_contacts(const std::vector<Contact>& contacts, const RelativePose& f, const CollideOptions& o, ContactMemory& memory) {
+  memory.count = std::min(static_cast<int>(contacts.size()), ContactMemory::kMax);
+  for (int k = 0; k < memory.count; ++k) {
+    const Contact& c = contacts[k];
+    memory.in_a[k] = c.pos, memory.in_b[k] = f.apply_inverse(c.pos);
+    memory.normal[k] = c.normal, memory.dist[k] = c.dist, memory.tri_a[k] = c.tri_a, memory.tri_b[k] = c.tri_b;
+    memory.vert_a[k] = c.vert_a, memory.vert_b[k] = c.vert_b;
+  }
+  memory.posed = true, memory.rotation = f.rotation, memory.translation = f.translation;
+  memory.last_rotation = f.rotation, memory.last_translation = f.translation;
+  memory.margin = o.margin, memory.max_contacts = o.max_contacts;
+}
+
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
                      double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory) {
   if (!memory || !remembered_contacts(candidates, o.max_contacts, spacing, f, size, *memory, result.contacts))
     reduce_contacts(candidates, o.max_contacts, spacing, result.contacts);
-  if (memory) {
-    memory->count = std::min(static_cast<int>(result.contacts.size()), ContactMemory::kMax);
-    for (int k = 0; k < memory->count; ++k) {
-      const Contact& c = result.contacts[k];
-      memory->in_a[k] = c.pos, memory->in_b[k] = f.apply_inverse(c.pos);
-      memory->normal[k] = c.normal, memory->dist[k] = c.dist, memory->tri_a[k] = c.tri_a, memory->tri_b[k] = c.tri_b;
-      memory->vert_a[k] = c.vert_a, memory->vert_b[k] = c.vert_b;
-    }
-    memory->posed = true, memory->rotation = f.rotation, memory->translation = f.translation;
-    memory->last_rotation = f.rotation, memory->last_translation = f.translation;
-    memory->margin = o.margin, memory->max_contacts = o.max_contacts;
-  }
+  if (memory) remember_contacts(result.contacts, f, o, *memory);
   for (Contact& c : result.contacts) {
     c.pos = pose_a.rotation * c.pos + pose_a.translation;
     c.normal = pose_a.rotation * c.normal;

@@ -98,6 +98,9 @@ void check_options(const CollideOptions& o, const char* what);
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
                      double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory);
 
+// Overwrites the memory with these contacts (A frame) found at pose f with options o.
+void remember_contacts(const std::vector<Contact>& contacts, const RelativePose& f, const CollideOptions& o, ContactMemory& memory);
+
 // The contacts of a ContactMemory still held by `candidates` (A frame), filled up to the cap by
 // spreading, deepest first, into out (A frame); false where the plain reduction must decide (see
 // ContactMemory). contact_memory.cc.

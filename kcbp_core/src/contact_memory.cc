@@ -140,7 +140,7 @@ uint64_t pair_set_fingerprint(const std::vector<IntersectPair>& pairs) {
 // Tracking. Why the same intersecting pairs: the region of B's vertices inside A is bounded by the
 // intersection curve, which runs through exactly those triangle pairs; while they stay the same
 // and the motion is small, the region holds the same vertices, and the remembered ones (the
-// deepest and the spread, as generated) stay the deepest within the motion. Each is checked all
+// deepest and the spread, as generated) stay about the deepest. Each is checked all
 // the same: its ray must leave the other mesh (a first hit on a face turned along the ray can only
 // come from inside a closed mesh), and reach no farther than its last depth allows for the
 // motion; any failure generates afresh.
@@ -180,14 +180,7 @@ bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
   }
   out.contacts.assign(found, found + count);
   std::sort(out.contacts.begin(), out.contacts.end(), deeper_contact);
-  for (int k = 0; k < count; ++k) {  // the memory as a generating query leaves it, its generation kept
-    const Contact& c = out.contacts[k];
-    memory->in_a[k] = c.pos, memory->in_b[k] = f.apply_inverse(c.pos);
-    memory->normal[k] = c.normal, memory->dist[k] = c.dist, memory->tri_a[k] = c.tri_a, memory->tri_b[k] = c.tri_b;
-    memory->vert_a[k] = c.vert_a, memory->vert_b[k] = c.vert_b;
-  }
-  memory->posed = true, memory->rotation = f.rotation, memory->translation = f.translation;
-  memory->last_rotation = f.rotation, memory->last_translation = f.translation;
+  remember_contacts(out.contacts, f, o, *memory);  // as a generating query leaves it, its generation kept
   for (Contact& c : out.contacts) {
     c.pos = pose_a.rotation * c.pos + pose_a.translation;
     c.normal = pose_a.rotation * c.normal;

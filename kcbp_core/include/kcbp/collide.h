@@ -223,8 +223,9 @@ struct CandidateCache {
 // measured again: its ray along the remembered normal to the other surface, at this pose, must
 // leave that surface through a face turned along the ray (the vertex is still inside). Its depth
 // and point are exact for that vertex and normal; what it leaves out is a vertex that has since
-// become deeper than the remembered ones, by at most twice the motion, and the turn of the
-// thinnest normal within it. Any other case generates afresh.
+// become deeper than the remembered ones (the deepest at the generation: depths change with the
+// motion, and faster only where a ray grazes a surface) and the turn of the thinnest normal
+// within the motion. Any other case generates afresh.
 struct ContactMemory {
   static constexpr int kMax = 8;  // contacts remembered (MuJoCo's mesh caps are 4 and 5)
   int count = 0;
