@@ -158,6 +158,7 @@ bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
     const bool of_b = memory->vert_b[k] >= 0;
     if (of_b == (memory->vert_a[k] >= 0) || !(memory->dist[k] < 0)) return false;  // a vertex of one side, inside
     const glm::dvec3& n = memory->normal[k];
+    if (!(std::abs(glm::dot(n, n) - 1) < 1e-9)) return false;  // a unit normal (a state set by hand may hold anything)
     const double t_max = 2 * -memory->dist[k] + 4 * motion + 1e-6 * size;
     int32_t hit = -1;
     Contact& c = found[k];
