@@ -122,10 +122,6 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
   return true;
 }
 
-}  // namespace kcbp::detail
-
-namespace kcbp::detail {
-
 uint64_t pair_set_fingerprint(const std::vector<IntersectPair>& pairs) {
   uint64_t h = 0x9e3779b97f4a7c15ull ^ pairs.size();
   for (const IntersectPair& p : pairs) {  // a 64-bit mix per pair (splitmix64's finaliser)
