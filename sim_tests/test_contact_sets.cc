@@ -3,6 +3,7 @@
 // mj_getState / mj_setState, cleared by mj_resetData, untouched by mj_forward).
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -226,6 +227,62 @@ TEST_F(ContactSetTest, TrackedStateContinuesIdenticallyElsewhere) {
   EXPECT_TRUE(differs) << "tracking acts: the contacts differ from generated ones within the motion";
   while (b->time < 0.5) mj_step(m.get(), b.get());
   ExpectSavedStateContinues(m.get(), a.get(), b.get());
+}
+
+// plugin_state is the user's to set (mj_setState): whatever it holds, a step neither crashes nor
+// writes a non-finite contact, and the bodies stay finite. Mid-contact on the settling bowl stack
+// (tracking, persistence and the memory all read it) and on the ball resting on the ring: the
+// state filled with NaN, with huge values, with small integers (indices in and out of range),
+// and the real state with every one of its entries replaced in turn by such values. Before
+// persistence checked what it carries, 10 of these entries (a remembered contact's distance,
+// points or normal) made MuJoCo's accelerations blow up.
+TEST_F(ContactSetTest, AnyPluginStateGivesFiniteContacts) {
+  for (const char* scene : {"bowl_stack.xml", "ball_torus.xml"}) {
+    ModelPtr m = Scene(scene);
+    ASSERT_TRUE(m) << scene;
+    ASSERT_GT(m->plugin_statenum[0], 0) << scene;
+    DataPtr d(mj_makeData(m.get()));
+    while (d->time < 0.8) mj_step(m.get(), d.get());
+    const int n = m->plugin_statenum[0];
+    const std::vector<mjtNum> real(d->plugin_state, d->plugin_state + n);
+    DataPtr e(mj_makeData(m.get()));
+    uint64_t seed = 12345;
+    auto next = [&] {  // splitmix64: the same values on every run
+      uint64_t z = (seed += 0x9e3779b97f4a7c15ull);
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull, z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      return z ^ (z >> 31);
+    };
+    auto odd = [&](int kind) -> mjtNum {
+      switch (kind % 5) {
+        case 0: return std::nan("");
+        case 1: return 1e300 * ((next() & 1) ? 1 : -1);
+        case 2: return static_cast<mjtNum>(static_cast<int64_t>(next() % 20000) - 10);  // an index
+        case 3: return static_cast<mjtNum>(next() % 3);                                 // a flag or a count
+        default: return INFINITY;
+      }
+    };
+    auto check = [&](const std::vector<mjtNum>& state, const std::string& what) {
+      mj_copyData(e.get(), m.get(), d.get());
+      std::copy(state.begin(), state.end(), e->plugin_state);
+      for (int step = 0; step < 3; ++step) {
+        mj_step(m.get(), e.get());
+        for (int c = 0; c < e->ncon; ++c) {
+          const mjContact& con = e->contact[c];
+          bool finite = std::isfinite(con.dist);
+          for (int i = 0; i < 3; ++i) finite = finite && std::isfinite(con.pos[i]) && std::isfinite(con.frame[i]);
+          ASSERT_TRUE(finite) << scene << ", " << what << ", step " << step << ", contact " << c;
+        }
+        for (int i = 0; i < m->nq; ++i) ASSERT_TRUE(std::isfinite(e->qpos[i])) << scene << ", " << what;
+        ASSERT_EQ(e->warning[mjWARN_BADQACC].number, 0) << scene << ", " << what << ", step " << step;
+      }
+    };
+    for (int kind = 0; kind < 5; ++kind) check(std::vector<mjtNum>(n, odd(kind)), "filled, kind " + std::to_string(kind));
+    for (int i = 0; i < n; ++i) {
+      std::vector<mjtNum> state = real;
+      state[i] = odd(static_cast<int>(next() % 5));
+      check(state, "entry " + std::to_string(i));
+    }
+  }
 }
 
 // mj_forward reads the memory and leaves it as it was; mj_resetData clears it.

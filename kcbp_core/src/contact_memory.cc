@@ -97,6 +97,17 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
   if (!memory->posed || memory->count <= 1 || memory->margin != o.margin || memory->max_contacts != o.max_contacts) return false;
   if (!(motion_bound(reach, memory->rotation, memory->translation, f.rotation, f.translation) <= o.persist * size)) return false;
   if (!(motion_bound(reach, memory->last_rotation, memory->last_translation, f.rotation, f.translation) <= kPersistStep * o.persist * size)) return false;
+  // The memory is the caller's state (the plugin's plugin_state, which mj_setState may fill with
+  // anything): carried only where every contact is one a query could have found: finite, a unit
+  // normal, a distance within the smaller size (plus the margin), its two points within that size
+  // of each other and its point on B within B's reach (a contact 1e300 deep, or that far away,
+  // made MuJoCo's accelerations blow up).
+  for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
+    const glm::dvec3 &on_a = memory->in_a[k], &in_b = memory->in_b[k], &n = memory->normal[k];
+    const bool sane = std::abs(memory->dist[k]) <= size + o.margin && std::abs(glm::dot(n, n) - 1) < 1e-9 && glm::length(in_b) <= reach + size &&
+                      glm::length(f.apply(in_b) - on_a) <= size;  // false for NaN and infinities too
+    if (!sane) return false;
+  }
   memory->last_rotation = f.rotation, memory->last_translation = f.translation;
   out.contacts.clear();
   for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
@@ -152,7 +163,7 @@ bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
   const int count = memory->count;
   for (int k = 0; k < count; ++k) {
     const bool of_b = memory->vert_b[k] >= 0;
-    if (of_b == (memory->vert_a[k] >= 0) || !(memory->dist[k] < 0)) return false;  // a vertex of one side, inside
+    if (of_b == (memory->vert_a[k] >= 0) || !(memory->dist[k] < 0 && -memory->dist[k] <= size)) return false;  // a vertex of one side, inside
     const glm::dvec3& n = memory->normal[k];
     if (!(std::abs(glm::dot(n, n) - 1) < 1e-9)) return false;  // a unit normal (a state set by hand may hold anything)
     const double t_max = 2 * -memory->dist[k] + 4 * motion + 1e-6 * size;
