@@ -231,13 +231,14 @@ TEST_F(ContactSetTest, TrackedStateContinuesIdenticallyElsewhere) {
 
 // plugin_state is the user's to set (mj_setState): whatever it holds, a step neither crashes nor
 // writes a non-finite contact, and the bodies stay finite. Mid-contact on the settling bowl stack
-// (tracking, persistence and the memory all read it) and on the ball resting on the ring: the
+// (tracking, persistence and the memory all read it), the ball resting on the ring, the sphere in
+// the bowl (a mesh against a primitive) and the mug on its peg: the
 // state filled with NaN, with huge values, with small integers (indices in and out of range),
 // and the real state with every one of its entries replaced in turn by such values. Before
 // persistence checked what it carries, 10 of these entries (a remembered contact's distance,
 // points or normal) made MuJoCo's accelerations blow up.
 TEST_F(ContactSetTest, AnyPluginStateGivesFiniteContacts) {
-  for (const char* scene : {"bowl_stack.xml", "ball_torus.xml"}) {
+  for (const char* scene : {"bowl_stack.xml", "ball_torus.xml", "ball_bowl.xml", "mug_peg.xml"}) {
     ModelPtr m = Scene(scene);
     ASSERT_TRUE(m) << scene;
     ASSERT_GT(m->plugin_statenum[0], 0) << scene;
