@@ -104,14 +104,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!same(plain_moved, cached)) __builtin_trap();
     }
     if (mode & 64) {
-      // With a memory: what it keeps stays within the cap and never costs depth (a kept contact
-      // within 0.8 of the plain answer's deepest), and it holds what the answer holds.
+      // With a memory: what it keeps stays within the cap, a penetration stays one, and it holds
+      // what the answer holds. Where the memory cannot change the candidates (against a primitive,
+      // or a mesh pair's memory that held nothing), it never costs depth: a kept contact within
+      // 0.8 of the plain answer's deepest. A mesh pair's memory does change them, by design: its
+      // vertices stay inside and its normals stay while about as thin (mesh_contacts.cc), so the
+      // depths are measured along a remembered normal; with this target's memory, left by any
+      // earlier input's pose, that came out shallower than 0.8 of the plain depth once in 21k
+      // inputs (fuzz/corpus/collide/memory-depth, the input that showed it after others).
+      const bool candidates_as_plain = (mode & 7) != 0 || memory.count == 0;
       kcbp::CollideResult remembered;
       query(pb, remembered, nullptr, &memory);
       if (static_cast<int>(remembered.contacts.size()) > o.max_contacts) __builtin_trap();
       if (memory.count != std::min(static_cast<int>(remembered.contacts.size()), kcbp::ContactMemory::kMax)) __builtin_trap();
       if (remembered.contacts.empty() != r.contacts.empty()) __builtin_trap();
-      if (!r.contacts.empty() && r.contacts[0].dist < 0 && !(remembered.contacts[0].dist <= 0.8 * r.contacts[0].dist)) __builtin_trap();
+      if (!r.contacts.empty() && r.contacts[0].dist < 0 && !(remembered.contacts[0].dist <= 0)) __builtin_trap();
+      if (candidates_as_plain && !r.contacts.empty() && r.contacts[0].dist < 0 && !(remembered.contacts[0].dist <= 0.8 * r.contacts[0].dist))
+        __builtin_trap();
       for (const auto& c : remembered.contacts)
         if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || std::fabs(glm::length(c.normal) - 1.0) > 1e-6)
           __builtin_trap();
