@@ -80,15 +80,19 @@ void remember_contacts(const std::vector<Contact>& contacts, const RelativePose&
   memory.margin = o.margin, memory.max_contacts = o.max_contacts;
 }
 
+void to_world(std::vector<Contact>& contacts, const Pose& pose_a) {
+  for (Contact& c : contacts) {
+    c.pos = pose_a.rotation * c.pos + pose_a.translation;
+    c.normal = pose_a.rotation * c.normal;
+  }
+}
+
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
                      double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory) {
   if (!memory || !remembered_contacts(candidates, o.max_contacts, spacing, f, size, *memory, result.contacts))
     reduce_contacts(candidates, o.max_contacts, spacing, result.contacts);
   if (memory) remember_contacts(result.contacts, f, o, *memory);
-  for (Contact& c : result.contacts) {
-    c.pos = pose_a.rotation * c.pos + pose_a.translation;
-    c.normal = pose_a.rotation * c.normal;
-  }
+  to_world(result.contacts, pose_a);
 }
 
 }  // namespace detail

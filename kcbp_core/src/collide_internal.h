@@ -98,6 +98,9 @@ void check_options(const CollideOptions& o, const char* what);
 void finish_contacts(const std::vector<ContactCandidate>& candidates, const Pose& pose_a, const CollideOptions& o,
                      double spacing, CollideResult& result, const RelativePose& f, double size, ContactMemory* memory);
 
+// Contacts from A's frame into the world's (pose_a: A's pose).
+void to_world(std::vector<Contact>& contacts, const Pose& pose_a);
+
 // Overwrites the memory with these contacts (A frame) found at pose f with options o.
 void remember_contacts(const std::vector<Contact>& contacts, const RelativePose& f, const CollideOptions& o, ContactMemory& memory);
 

@@ -124,11 +124,8 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
     out.contacts.push_back(c);
   }
   std::sort(out.contacts.begin(), out.contacts.end(), deeper_contact);
-  for (Contact& c : out.contacts) {
-    out.intersect = out.intersect || c.dist <= 0;
-    c.pos = pose_a.rotation * c.pos + pose_a.translation;
-    c.normal = pose_a.rotation * c.normal;
-  }
+  for (const Contact& c : out.contacts) out.intersect = out.intersect || c.dist <= 0;
+  to_world(out.contacts, pose_a);
   out.stats.from_contact_memory = true;
   return true;
 }
@@ -189,10 +186,7 @@ bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
   out.contacts.assign(found, found + count);
   std::sort(out.contacts.begin(), out.contacts.end(), deeper_contact);
   remember_contacts(out.contacts, f, o, *memory);  // as a generating query leaves it, its generation kept
-  for (Contact& c : out.contacts) {
-    c.pos = pose_a.rotation * c.pos + pose_a.translation;
-    c.normal = pose_a.rotation * c.normal;
-  }
+  to_world(out.contacts, pose_a);
   out.intersect = true;
   out.stats.tracked = true;
   return true;
