@@ -83,6 +83,7 @@ constexpr size_t kMaxCachedCandidates = size_t(1) << 20;  // 8 MiB; beyond it th
 struct CacheUse {
   bool from_list = false;
   double motion = 0;  // since the list was made (from_list only)
+  double step = 0;    // since the pair's last query that used the cache (from_list only)
   bool lasting = false;  // the list's skin holds kLastingQueries queries at the pair's motion per query
 };
 
@@ -95,7 +96,7 @@ inline CacheUse use_cache(CandidateCache& cache, bool this_pair, double reach, d
   const double step = this_pair && cache.tracked ? motion_bound(reach, cache.last_rotation, cache.last_translation, r, t) : 0.0;
   const double skin = skin_for(size, step);
   cache.last_rotation = r, cache.last_translation = t, cache.tracked = true;
-  if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion, cache.skin >= kLastingQueries * step};
+  if (same && motion <= cache.skin && cache.skin <= kOversizedSkin * skin) return {true, motion, step, cache.skin >= kLastingQueries * step};
   cache.clear();
   cache.rotation = r, cache.translation = t, cache.skin = skin;
   return {false, 0.0, false};

@@ -91,6 +91,10 @@ struct Query {
   SlabFrame& slabs_b;     // B's normals, |.| in A's frame
   glm::mat3 abs_r;        // |f.rotation| in float: B's box extents along A's axes
   VertexCache& b_in_a;
+  // Intersecting pairs a list's certificate vouched for (run_candidates): indices into `pairs`,
+  // whose segments are not computed (refresh_certified computes them where contacts are generated).
+  std::vector<uint32_t>* certified = nullptr;
+  double certificate_slack = 0;  // B's points' rounding in A's frame, taken off every certificate
   // A lower bound on the distance between the meshes: the least gap over every culled node
   // pair, triangle and triangle pair (valid when the query finds no contact). Only tracked by
   // full queries (a boolean one stops early).
@@ -348,30 +352,98 @@ struct Query {
   // measuring all of a new list's pairs at once doubled the first query from it. Not before a
   // contact (a pair that may be apart): measured, peg_in_hole, sliding in its hole without
   // touching it, lost 9% a step with its gaps raised.
+  // `step`: B's motion since the last query from this list (or the one that made it).
   void run_candidates(const std::vector<std::pair<uint32_t, uint32_t>>& list, std::vector<float>& gaps,
-                      std::vector<uint8_t>& measured, double motion, bool measure) {
+                      std::vector<uint8_t>& measured, double motion, double step, bool measure) {
     if (measure && measured.size() != list.size()) measured.assign(list.size(), 0);  // read only when measuring
     const double rounding = 1e-12 * (a.length_scale + b.length_scale);  // of the closest points' distance
     Listed l;
     for (size_t c = 0; c < list.size(); ++c) {
+      if (gaps[c] < 0) {
+        // A certificate, made at the last query's pose or before: what is left of it after B's
+        // motion since that query (certify).
+        const float left = rounded_down(-double(gaps[c]) - step);
+        if (left > 0) {
+          // Still intersecting: the pair the exact test would give, its segment left to
+          // refresh_certified (measured: on the bowl stack's resting steps the exact tests of
+          // pairs intersecting step after step were half of all instructions).
+          gaps[c] = -left;
+          certified->push_back(static_cast<uint32_t>(pairs.size()));
+          pairs.push_back({list[c].first, list[c].second, glm::dvec3(0.0), glm::dvec3(0.0)});
+          ++stats.certified;
+          track = false;
+          continue;
+        }
+        gaps[c] = 0;  // ran out: tested, and certified again where it still crosses clearly
+      }
       if (!listed_within(list[c], gaps[c], motion, sep, l)) continue;
       const auto [ta_id, tb_id] = list[c];
       const Tri &ta = l.ta, &tb = l.tb;
-      if (!measure || track) {  // track: no contact found yet, this query may prove the pair apart
+      if (!measure) {
         exact_pair(ta_id, ta, tb_id, tb);
         continue;
       }
+      const bool before_contact = track;  // no contact found yet: this query may prove the pair apart
       const size_t intersecting = pairs.size();
       exact_pair(ta_id, ta, tb_id, tb);
-      if (pairs.size() != intersecting || measured[c] == 2 || a.triangle_normals[ta_id] == glm::dvec3(0.0) ||
+      if (pairs.size() != intersecting) {
+        certify(c, ta, tb, step, gaps, measured);
+        continue;
+      }
+      if (before_contact || measured[c] == 2 || a.triangle_normals[ta_id] == glm::dvec3(0.0) ||
           b.triangle_normals[tb_id] == glm::dvec3(0.0))
-        continue;  // intersecting (nothing to bound), measured before, or zero area (listed with bound 0, tested as the plain query does)
+        continue;  // may be apart, measured before, or zero area (listed with bound 0, tested as the plain query does)
       if (measured[c]++ == 0) continue;  // the first time apart: measured the next time
       glm::dvec3 pa, pb;
       const double then = std::sqrt(closest_tri_tri(ta, tb, pa, pb)) - rounding - motion;
       const float bound_then = std::nextafter(float(then), -INFINITY);  // rounded down: still a lower bound
       if (bound_then > gaps[c]) gaps[c] = bound_then;
     }
+  }
+
+  // Listed pair c, found intersecting: the second time (a pair passing through costs no
+  // certificate), its certificate as its gap, -d: it intersects while B moves less than d from
+  // this query's pose. Unlike the gaps of pairs apart, which hold at the list's pose, d holds at
+  // this query's, and each later query takes its motion since the one before off it (a bound at
+  // the list's pose would lose all the motion since then: measured, the bowl stack's crossings,
+  // clear by about 6e-5 m, drift as far from the list's pose long before the list runs out).
+  // None where the crossing is not clear by two steps at the pair's pace (`step`, the motion since
+  // the last query; measured on the bowl stack's settling: a tenth of the crossings are clear by
+  // under one, and certifying those again at every query cost more than their tests saved).
+  // measured[c] is then 2: not tried again on this list.
+  void certify(size_t c, const Tri& ta, const Tri& tb, double step, std::vector<float>& gaps, std::vector<uint8_t>& measured) {
+    if (measured[c] == 2 || measured[c]++ == 0) return;
+    const float d = rounded_down(tri_tri_robustness(ta, tb) - certificate_slack);
+    if (d > 2 * step) gaps[c] = -d, measured[c] = 1;  // 1: certified again when this one runs out
+  }
+
+  // The float nearest x from below (0 for x <= 0 or NaN): what is left of a certificate stays one.
+  static float rounded_down(double x) {
+    if (!(x > 0)) return 0.0f;
+    float d = float(x);
+    if (double(d) > x) d = std::nextafter(d, 0.0f);
+    return d;
+  }
+
+  // The segments of the pairs found by their certificates, for contact generation: each one's
+  // exact test now. The certificate makes it intersect; a pair the test still finds apart (only
+  // if the bound were wrong) is dropped, so that contacts come from exact tests alone. Returns
+  // whether one was.
+  bool refresh_certified() {
+    bool dropped = false;
+    for (uint32_t i : *certified) {
+      IntersectPair& p = pairs[i];
+      const Tri ta = detail::triangle(a, p.ta);
+      const auto& iv = b.triangles[p.tb];
+      const Tri tb{{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+      TriTriOutput seg;
+      ++stats.triangle_tests;
+      if (tri_tri_intersect(ta, a.triangle_cross[p.ta], tb, &seg)) p.p = seg.p, p.q = seg.q;
+      else p.ta = kInvalidNode, dropped = true;
+    }
+    certified->clear();
+    if (dropped) pairs.erase(std::remove_if(pairs.begin(), pairs.end(), [](const IntersectPair& p) { return p.ta == kInvalidNode; }), pairs.end());
+    return dropped;
   }
 
   // A new list (record, record_gaps at node_sep) cut from an outer one made `motion` ago: each
@@ -472,6 +544,7 @@ void make_list(Query& q, CandidateCache& cache, double reach_b, QueryStats& stat
 
 struct MeshQueryScratch {
   std::vector<IntersectPair> pairs;
+  std::vector<uint32_t> certified;
   std::vector<NearPair> near;
   std::vector<ContactCandidate> cands;
   VertexCache b_in_a;
@@ -520,6 +593,9 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, b_in_a};
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
+  scratch.certified.clear();
+  q.certified = &scratch.certified;
+  q.certificate_slack = 1e-12 * (glm::length(f.translation) + reach_b);
   bool lasting_list = false;  // from a list that lasts kLastingQueries at the pair's pace
   double list_motion = 0;     // from a list: the motion since it was made
   if (cache && !o.boolean_only) {
@@ -533,7 +609,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       q.bound(o.margin + cache->skin - use.motion);
       lasting_list = use.lasting, list_motion = use.motion;
       out.stats.from_candidate_cache = true;
-      q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion, use.lasting);
+      q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion, use.step, use.lasting);
     } else {
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
       make_list(q, *cache, reach_b, out.stats);
@@ -550,10 +626,17 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
     return 0;
   }
   const double size = std::min(a.length_scale, b.length_scale);
-  const uint64_t pair_set = memory && o.track > 0 && !pairs.empty() ? detail::pair_set_fingerprint(pairs) : 0;
+  uint64_t pair_set = memory && o.track > 0 && !pairs.empty() ? detail::pair_set_fingerprint(pairs) : 0;
   if (!pairs.empty() && detail::tracked_contacts(a, b, f, pose_a, o, pair_set, reach_b, size, memory, out)) {
     // The remembered contacts, measured again: no contact generation.
   } else if (!pairs.empty()) {
+    if (!scratch.certified.empty() && q.refresh_certified()) {  // a certificate failed: the exact tests' answer instead
+      if (pair_set != 0) pair_set = detail::pair_set_fingerprint(pairs);
+      out.intersect = !pairs.empty();
+      out.pairs.clear();
+      if (o.want_pairs)
+        for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
+    }
     detail::penetration_candidates(a, b, f, pairs, cands, memory);
   } else {
     for (const auto& p : near) {

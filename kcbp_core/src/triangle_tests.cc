@@ -114,6 +114,67 @@ bool tri_tri_intersect(const Tri& a, const dvec3& na, const Tri& b, TriTriOutput
   return true;
 }
 
+namespace {
+
+// The largest delta (>= 0) for which det[u, v, w] (value `det`, |u| |v| |w| = lu lv lw), its
+// vectors moved by at most delta times (eu, ev, ew), surely keeps its sign. With x_i = e_i delta /
+// L_i the change is at most lu lv lw ((1 + x_u)(1 + x_v)(1 + x_w) - 1) <= lu lv lw (sum x)(1 +
+// max x)^2 (multilinearity, Hadamard's bound); delta is held to x_i <= 0.1, where that is at most
+// 1.21 c1 delta, c1 = eu lv lw + ev lu lw + ew lu lv (measured: a cube root and a square root per
+// determinant for the exact cubic were a quarter of the bowl stack's step). 1e-9 lu lv lw of the
+// value is kept back for rounding, far more than the double tests lose.
+double sign_margin(double det, double lu, double lv, double lw, double eu, double ev, double ew) {
+  const double volume = lu * lv * lw;
+  const double margin = std::abs(det) - 1e-9 * volume;
+  const double c1 = eu * lv * lw + ev * lu * lw + ew * lu * lv;
+  if (!(margin > 0) || !(c1 > 0)) return 0.0;
+  double d = margin / (1.21 * c1);
+  if (eu > 0) d = std::min(d, 0.1 * lu / eu);
+  if (ev > 0) d = std::min(d, 0.1 * lv / ev);
+  if (ew > 0) d = std::min(d, 0.1 * lw / ew);
+  return d;
+}
+
+double orient(const dvec3& a, const dvec3& b, const dvec3& c, const dvec3& d) { return dot(b - a, cross(c - a, d - a)); }
+
+// How far the moving points may go while edge pq keeps crossing triangle t's interior, given the
+// signed volumes dp = orient(t, p), dq = orient(t, q) (opposite signs: the edge straddles t's
+// plane): t's corners move by `mt` per unit delta (0 or 1), the edge's ends by `me`. 0 when the
+// edge passes beside t.
+double crossing_margin(const dvec3& p, const dvec3& q, double dp, double dq, const Tri& t, double mt, double me) {
+  const dvec3 &a = t.v[0], &b = t.v[1], &c = t.v[2];
+  const double e1 = orient(p, q, a, b), e2 = orient(p, q, b, c), e3 = orient(p, q, c, a);
+  if (!((e1 > 0 && e2 > 0 && e3 > 0) || (e1 < 0 && e2 < 0 && e3 < 0))) return 0.0;
+  // A difference of two moving points moves by at most twice; of a moving and a fixed one, once.
+  const double tt = 2 * mt, te = mt + me, ee = 2 * me;
+  const double ab = glm::length(b - a), ac = glm::length(c - a), pq = glm::length(q - p);
+  const double pa = glm::length(a - p), pb = glm::length(b - p), pc = glm::length(c - p), qa = glm::length(q - a);
+  double d = sign_margin(dp, ab, ac, pa, tt, tt, te);  // det[b - a, c - a, p - a]
+  d = std::min(d, sign_margin(dq, ab, ac, qa, tt, tt, te));
+  d = std::min(d, sign_margin(e1, pq, pa, pb, ee, te, te));  // det[q - p, a - p, b - p]
+  d = std::min(d, sign_margin(e2, pq, pb, pc, ee, te, te));
+  d = std::min(d, sign_margin(e3, pq, pc, pa, ee, te, te));
+  return d;
+}
+
+// The edges of `e` straddling the plane of `t` (signed volumes s, orient(t, vertex)) against t.
+double crossings(const Tri& e, const double s[3], const Tri& t, double mt, double me) {
+  double best = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    if ((s[i] > 0 && s[j] < 0) || (s[i] < 0 && s[j] > 0)) best = std::max(best, crossing_margin(e.v[i], e.v[j], s[i], s[j], t, mt, me));
+  }
+  return best;
+}
+
+}  // namespace
+
+double tri_tri_robustness(const Tri& a, const Tri& b) {
+  double sa[3], sb[3];  // a's corners against b's plane, b's against a's: orient(t, vertex)
+  for (int i = 0; i < 3; ++i) sa[i] = orient(b.v[0], b.v[1], b.v[2], a.v[i]), sb[i] = orient(a.v[0], a.v[1], a.v[2], b.v[i]);
+  return std::max(crossings(a, sa, b, 1.0, 0.0), crossings(b, sb, a, 0.0, 1.0));  // b moves
+}
+
 dvec3 closest_on_triangle(const dvec3& p, const Tri& t) {
   const dvec3 &a = t.v[0], &b = t.v[1], &c = t.v[2];
   const dvec3 ab = b - a, ac = c - a, ap = p - a;

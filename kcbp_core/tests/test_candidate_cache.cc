@@ -77,7 +77,8 @@ struct Trajectory {
 
 // A ball seated in a torus ring, then moved along the trajectory with a slow wobble.
 // `cuts` counts the queries that made a new list without a traversal: cut from the outer list.
-void run(const Trajectory& tr, double margin, int* from_cache, int* cuts = nullptr) {
+// `certified` counts the intersecting pairs known by their certificates, without an exact test.
+void run(const Trajectory& tr, double margin, int* from_cache, int* cuts = nullptr, int* certified = nullptr) {
   const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
   const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
   const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) - 0.01;  // slightly sunk into the ring
@@ -95,6 +96,8 @@ void run(const Trajectory& tr, double margin, int* from_cache, int* cuts = nullp
     collide(*torus, Pose{}, *ball, pb, o, cached, &cache);
     expect_same(plain, cached, i);
     *from_cache += cached.stats.from_candidate_cache;
+    if (certified) *certified += cached.stats.certified;
+    EXPECT_EQ(plain.stats.certified, 0);
     const bool list_made_here = cache.valid && cache.rotation == pb.rotation && cache.translation == pb.translation;
     if (cuts && list_made_here && cached.stats.node_tests == 0) ++*cuts;
     if (!cached.stats.from_candidate_cache) {
@@ -104,17 +107,19 @@ void run(const Trajectory& tr, double margin, int* from_cache, int* cuts = nullp
 }
 
 TEST(CandidateCache, RestingPairRunsFromTheListAndMatchesThePlainQuery) {
-  int hits = 0;
-  run({"resting", 0.0}, 0.0, &hits);
+  int hits = 0, certified = 0;
+  run({"resting", 0.0}, 0.0, &hits, nullptr, &certified);
   EXPECT_GT(hits, 100);  // the wobble alone may outrun the skin now and then
+  EXPECT_GT(certified, 1000);  // most intersecting pairs skip their exact tests, with the plain query's pairs and contacts
 }
 
 TEST(CandidateCache, DriftingPairMatchesThePlainQuery) {
-  int hits = 0, cuts = 0;
-  run({"drifting", 2e-4}, 0.0, &hits, &cuts);
+  int hits = 0, cuts = 0, certified = 0;
+  run({"drifting", 2e-4}, 0.0, &hits, &cuts, &certified);
   EXPECT_GT(hits, 0);
   EXPECT_LT(hits, 200);
   EXPECT_GT(cuts, 0);  // new lists cut from the outer list, with the plain query's answers
+  EXPECT_GT(certified, 0);
 }
 
 TEST(CandidateCache, JumpingPairMatchesThePlainQuery) {

@@ -149,5 +149,57 @@ TEST(CollidePairs, SeparationBoundNeverExceedsBruteForceDistance) {
   EXPECT_GT(useful, separated / 3);  // measured: half of the bounds are within 4x of the distance
 }
 
+// The certificate that lets a list's query skip the exact test of a pair intersecting step after
+// step: every move of the second triangle's corners by at most its robustness keeps the pair
+// intersecting (random moves within it and moves of exactly 0.999 of it, each corner its own
+// way); it is given for nearly every clearly crossing pair, never for pairs apart, and is not
+// vacuous: a triangle through another one by a depth h gets a good share of h.
+TEST(TriTriRobustness, MovesWithinItKeepThePairIntersecting) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> g;
+  auto random_tri = [&](double size) {
+    const glm::dvec3 c(0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng));
+    return Tri{{c + size * glm::dvec3(u(rng), u(rng), u(rng)), c + size * glm::dvec3(u(rng), u(rng), u(rng)),
+                c + size * glm::dvec3(u(rng), u(rng), u(rng))}};
+  };
+  int intersecting = 0, certified = 0, apart = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Tri a = random_tri(1.0), b = random_tri(trial % 3 == 0 ? 0.1 : 1.0);
+    const double d = tri_tri_robustness(a, b);
+    ASSERT_GE(d, 0.0);
+    if (!tri_tri_intersect(a, b)) {
+      ++apart;
+      ASSERT_EQ(d, 0.0) << "trial " << trial;
+      continue;
+    }
+    ++intersecting;
+    if (d == 0) continue;
+    ++certified;
+    for (int k = 0; k < 20; ++k) {
+      Tri moved = b;
+      for (auto& v : moved.v) {
+        glm::dvec3 dir(g(rng), g(rng), g(rng));
+        dir /= glm::length(dir);  // > 0 almost surely
+        v += dir * (k % 2 ? 0.999 * d : d * std::abs(u(rng)));
+      }
+      ASSERT_TRUE(tri_tri_intersect(a, moved)) << "trial " << trial << " move " << k << " robustness " << d;
+    }
+  }
+  EXPECT_GT(apart, 1000);
+  EXPECT_GT(intersecting, 1000);
+  EXPECT_GT(certified, 0.95 * intersecting);
+  // A unit right triangle in z = 0, and one standing through it by h at its middle.
+  const Tri flat{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}};
+  for (double h : {1e-1, 1e-3, 1e-6}) {
+    const Tri standing{{{0.25, 0.2, -h}, {0.3, 0.25, -h}, {0.27, 0.22, 0.5}}};
+    const double d = tri_tri_robustness(flat, standing);
+    EXPECT_GT(d, 0.02 * h) << "depth " << h;
+    EXPECT_LT(d, h) << "depth " << h;  // a move by h lifts the lower corners out
+  }
+  EXPECT_EQ(tri_tri_robustness(flat, Tri{{{0.2, 0.2, 0}, {0.6, 0.2, 0}, {0.2, 0.6, 0}}}), 0.0);  // coplanar
+  EXPECT_EQ(tri_tri_robustness(flat, Tri{{{0.2, 0.2, 0}, {0.6, 0.2, 1}, {0.2, 0.6, 1}}}), 0.0);  // touching at a corner
+}
+
 }  // namespace
 }  // namespace kcbp

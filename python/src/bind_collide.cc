@@ -161,6 +161,7 @@ void bind_collide(nb::module_& m) {
           d["from_cache"] = c.r.stats.from_candidate_cache;
           d["from_memory"] = c.r.stats.from_contact_memory;
           d["tracked"] = c.r.stats.tracked;
+          d["certified"] = c.r.stats.certified;
           return d;
         })
       .def("__repr__", [](const PyContacts& c) { return "<kcbp.Contacts n=" + std::to_string(c.r.contacts.size()) + ">"; });

@@ -125,6 +125,7 @@ struct QueryStats {
                                       // (or, with no node test at all, answered from its certificate of a pair apart)
   bool from_contact_memory = false;   // the contacts are a ContactMemory's, carried to this pose (CollideOptions::persist)
   bool tracked = false;               // the contacts are a ContactMemory's vertices, measured again (CollideOptions::track)
+  int certified = 0;  // intersecting pairs of a CandidateCache's list known so by their certificate, without an exact test
 };
 
 struct CollideResult {
@@ -166,7 +167,11 @@ struct CandidateCache {
   std::vector<std::pair<uint32_t, uint32_t>> candidates;  // (triangle of A, triangle of B) or (leaf, 0)
   std::vector<float> gaps;  // mesh-mesh: a lower bound on each candidate pair's distance when listed; a sphere's: on each leaf's
   // Mesh-mesh: per candidate, how many queries from the list found it apart, up to 2: the second
-  // raises its gap to the exact distance it found (less the motion since listing).
+  // raises its gap to the exact distance it found (less the motion since listing). Likewise for
+  // a pair found intersecting: the second time, its gap becomes -d, d > 0 a certificate that it
+  // still intersects while B moves less than d (tri_tri_robustness) from that query's pose; each
+  // later query from the list takes its motion since the one before off d and skips the pair's
+  // exact test while some is left (last_rotation, last_translation: that pose); 2 where it had none.
   std::vector<uint8_t> measured;
   // Mesh-mesh: a wider list that new lists are cut from without a traversal (a Verlet list of
   // the Verlet list), for a slow pair: the pairs within margin + outer_skin (coherence.h,

@@ -27,6 +27,17 @@ bool tri_tri_intersect(const Tri& a, const Tri& b, TriTriOutput* out = nullptr);
 // passes A's precomputed ones (MeshBvh::triangle_cross): A's triangles are in their own frame.
 bool tri_tri_intersect(const Tri& a, const glm::dvec3& a_cross, const Tri& b, TriTriOutput* out = nullptr);
 
+// How far b's vertices may each move (a fixed) while the triangles surely still intersect: the
+// largest delta for which some edge of one keeps piercing the other's interior, each of the five
+// orientation determinants of that crossing (Shewchuk's orient3d, as doubles) keeping its strict
+// sign. A determinant det[u, v, w] moved by at most |du|, |dv|, |dw| changes by at most
+// (|u| + |du|)(|v| + |dv|)(|w| + |dw|) - |u||v||w| (multilinearity and Hadamard's bound); each
+// keeps a share 1e-9 |u||v||w| of its value for rounding, far above what the double tests lose,
+// so tri_tri_intersect finds such a pair too. 0 where no crossing is that clear (touching,
+// coplanar, zero-area, apart). Temporal coherence uses it to skip the exact test of a pair that
+// cannot have come apart since (collide_mesh.cc, run_candidates).
+double tri_tri_robustness(const Tri& a, const Tri& b);
+
 // Closest point on triangle t to p (Ericson, Real-Time Collision Detection, 5.1.5).
 glm::dvec3 closest_on_triangle(const glm::dvec3& p, const Tri& t);
 
