@@ -116,9 +116,10 @@ glm::dvec3 pivot_direction(const std::vector<glm::dvec3>& proxy, const glm::dvec
 // volume drops; the step grows on success and halves on failure.
 std::vector<glm::dvec3> refine_normals(const std::vector<glm::dvec3>& proxy, std::vector<glm::dvec3> normals, int iterations,
                                        double* out_volume) {
+  *out_volume = INFINITY;
+  if (iterations <= 0) return normals;  // the thesis's normals: no polytope to make (measured: 0.3 ms of a 2-3 ms mesh build)
   const auto search = make_cpu_reference_search();
   Polytope best;
-  *out_volume = INFINITY;
   try {
     best = polytope_of(proxy, normals, *search);
   } catch (const InputError&) {
