@@ -1,6 +1,7 @@
 """Threads change nothing: the same 1000-step rollout of a bundled kcbp scene is bit-identical with
 1, 2 and 8 MjData in mujoco.rollout (one thread per MjData), with MuJoCo's own thread pool on one
-MjData (mju_threadpool: 2 and 8 workers), and against a plain mj_step loop. np.array_equal on the
+MjData (mju_threadpool: 2 and 8 workers), in mujoco.batch (1, 2 and 8 threads, shared and persistent
+MjData), and against a plain mj_step loop. np.array_equal on the
 full physics state of every step, not allclose.
 
 kcbp's collision callback reads only the model, the shared read-only BVH build and the geom poses
@@ -90,3 +91,36 @@ def test_mju_threadpool_2_8_workers_bit_identical(scene, plugin_loaded):
         pooled, _ = plain_loop(m, d, x0)
         diff = np.argwhere(pooled != serial)
         assert np.array_equal(pooled, serial), f"{scene}: thread pool of {n} differs first at (step, index) {diff[0]}"
+
+
+@pytest.mark.parametrize("scene", ["ball_torus.xml", "peg_in_hole.xml"])
+def test_mujoco_batch_bit_identical_to_plain_loops(scene, plugin_loaded):
+    """mujoco.batch steps each simulation from its state row on a shared MjData per thread (or one
+    per simulation, persistent): kcbp's contact memory travels in plugin_state, inside the row, and
+    its per-thread coherence cache only skips proven work, so every simulation ends bit for bit as
+    its own mj_step loop, at 1, 2 and 8 threads."""
+    from mujoco import batch as mjbatch
+
+    m = load(scene)
+    nsim, steps = 4, 300
+    x0 = initial_states(m, nsim)
+    d = mujoco.MjData(m)
+    refs = []
+    for i in range(nsim):
+        states, ncon = plain_loop(m, mujoco.MjData(m), x0[i], steps)
+        assert ncon > 0, f"{scene}: no contact in {steps} steps, the test would prove nothing"
+        refs.append(states[-1])
+    assert not np.array_equal(refs[0], refs[1])
+    rows = mujoco.mjtState.mjSTATE_INTEGRATION
+    for nthread, persistent in ((1, False), (2, False), (8, False), (2, True)):
+        b = mjbatch.Batch(m, nsim, nthread, persistent)
+        for i in range(nsim):
+            mujoco.mj_resetData(m, d)
+            mujoco.mj_setState(m, d, x0[i], STATE)
+            mujoco.mj_getState(m, d, b.state[i], rows)
+        b.step(nstep=steps)
+        for i in range(nsim):
+            mujoco.mj_setState(m, d, b.state[i], rows)
+            got = np.empty_like(refs[i])
+            mujoco.mj_getState(m, d, got, STATE)
+            assert np.array_equal(got, refs[i]), f"{scene}: batch of {nthread} threads (persistent {persistent}) differs for simulation {i}"
