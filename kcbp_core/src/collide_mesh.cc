@@ -95,6 +95,7 @@ struct Query {
   // whose segments are not computed (refresh_certified computes them where contacts are generated).
   std::vector<uint32_t>* certified = nullptr;
   double certificate_slack = 0;  // B's points' rounding in A's frame, taken off every certificate
+  bool certify_pairs = false;    // make certificates (CandidateCache::last_tracked)
   // A lower bound on the distance between the meshes: the least gap over every culled node
   // pair, triangle and triangle pair (valid when the query finds no contact). Only tracked by
   // full queries (a boolean one stops early).
@@ -387,7 +388,7 @@ struct Query {
       const size_t intersecting = pairs.size();
       exact_pair(ta_id, ta, tb_id, tb);
       if (pairs.size() != intersecting) {
-        certify(c, ta, tb, step, gaps, measured);
+        if (certify_pairs) certify(c, ta, tb, step, gaps, measured);
         continue;
       }
       if (before_contact || measured[c] == 2 || a.triangle_normals[ta_id] == glm::dvec3(0.0) ||
@@ -609,6 +610,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
       q.bound(o.margin + cache->skin - use.motion);
       lasting_list = use.lasting, list_motion = use.motion;
       out.stats.from_candidate_cache = true;
+      q.certify_pairs = cache->last_tracked;
       q.run_candidates(cache->candidates, cache->gaps, cache->measured, use.motion, use.step, use.lasting);
     } else {
       cache->a = &a, cache->b = &b, cache->margin = o.margin;
@@ -661,6 +663,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   if (out.contacts.empty() && pairs.empty()) out.separation = std::max(0.0, q.gap - 1e-12 * (a.length_scale + b.length_scale));
   if (cache && !o.boolean_only) {
     cache->apart = out.separation > o.margin;  // a certificate from this query, or none
+    cache->last_tracked = out.stats.tracked;
     cache->apart_separation = out.separation, cache->apart_rotation = f.rotation, cache->apart_translation = f.translation;
     // A slow pair apart (its list lasts kLastingQueries at its pace) whose list is old (it has
     // moved over half the skin since) and whose proof came out under a quarter of the skin makes

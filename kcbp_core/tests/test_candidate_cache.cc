@@ -110,16 +110,40 @@ TEST(CandidateCache, RestingPairRunsFromTheListAndMatchesThePlainQuery) {
   int hits = 0, certified = 0;
   run({"resting", 0.0}, 0.0, &hits, nullptr, &certified);
   EXPECT_GT(hits, 100);  // the wobble alone may outrun the skin now and then
-  EXPECT_GT(certified, 1000);  // most intersecting pairs skip their exact tests, with the plain query's pairs and contacts
+  EXPECT_EQ(certified, 0);  // no tracking (no memory): certificates would not pay
+}
+
+// A ball creeping on the ring, both queries with a contact memory and tracking: while tracking
+// answers, the list certifies the pairs found intersecting again and skips their exact tests, and
+// every answer is still the plain query's (whose own memory follows the same steps).
+TEST(CandidateCache, CertifiedPairsMatchThePlainQuery) {
+  const auto torus = build_mesh_bvh(test::torus(1.0, 0.3, 40, 24), {});
+  const auto ball = build_mesh_bvh(test::icosphere(3, 0.8), {});
+  const double seat = std::sqrt((0.3 + 0.8) * (0.3 + 0.8) - 1.0) - 0.01;
+  CandidateCache cache;
+  ContactMemory plain_memory, cached_memory;
+  CollideOptions o;
+  o.max_contacts = 4, o.track = 2e-4;  // not want_pairs: tracking gives no pairs
+  int certified = 0, tracked = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Pose pb = rotated(1e-7 * i, {1, 2, 3}, {2e-8 * i, 0, seat});
+    CollideResult plain, cached;
+    collide(*torus, Pose{}, *ball, pb, o, plain, nullptr, &plain_memory);
+    collide(*torus, Pose{}, *ball, pb, o, cached, &cache, &cached_memory);
+    expect_same(plain, cached, i);
+    EXPECT_EQ(plain.stats.tracked, cached.stats.tracked) << "step " << i;
+    certified += cached.stats.certified, tracked += cached.stats.tracked;
+  }
+  EXPECT_GT(tracked, 100);
+  EXPECT_GT(certified, 50 * tracked);  // most of each tracked query's ~100 intersecting pairs
 }
 
 TEST(CandidateCache, DriftingPairMatchesThePlainQuery) {
-  int hits = 0, cuts = 0, certified = 0;
-  run({"drifting", 2e-4}, 0.0, &hits, &cuts, &certified);
+  int hits = 0, cuts = 0;
+  run({"drifting", 2e-4}, 0.0, &hits, &cuts);
   EXPECT_GT(hits, 0);
   EXPECT_LT(hits, 200);
   EXPECT_GT(cuts, 0);  // new lists cut from the outer list, with the plain query's answers
-  EXPECT_GT(certified, 0);
 }
 
 TEST(CandidateCache, JumpingPairMatchesThePlainQuery) {

@@ -237,21 +237,23 @@ def test_tracking_measures_the_remembered_vertices_while_the_pairs_stay():
 def test_a_cache_certifies_pairs_that_stay_intersecting_and_answers_as_the_plain_query():
     """A ball creeping on the ring, queried from a kcbp.Cache with memory and tracking: most of its
     intersecting pairs come from their certificates (stats["certified"]) without an exact test,
-    and every answer (pairs, contacts) is bit for bit the plain query's with the same memory."""
+    and every answer is bit for bit the plain query's with the same memory (tracking gives no pairs:
+    the contacts are compared)."""
     ring, ball, seat = _ring_and_ball()
     cache, memory, plain_memory = kcbp.Cache(), kcbp.ContactMemory(), kcbp.ContactMemory()
     at = lambda x: ([seat - 0.0003 + x, 0.0003, 0], [1, 0, 0, 0])
-    certified = 0
+    certified = tracked = 0
     for i in range(60):
         x = i * 1e-7
-        r = kcbp.collide(ring, None, ball, at(x), pairs=True, cache=cache, memory=memory, track=2e-4)
-        p = kcbp.collide(ring, None, ball, at(x), pairs=True, memory=plain_memory, track=2e-4)
-        assert p.stats["certified"] == 0
+        r = kcbp.collide(ring, None, ball, at(x), cache=cache, memory=memory, track=2e-4)
+        p = kcbp.collide(ring, None, ball, at(x), memory=plain_memory, track=2e-4)
+        assert p.stats["certified"] == 0 and r.stats["tracked"] == p.stats["tracked"]
         certified += r.stats["certified"]
-        np.testing.assert_array_equal(r.pairs, p.pairs)
+        tracked += r.stats["tracked"]
         for field in ("pos", "normal", "dist"):
             np.testing.assert_array_equal(getattr(r, field), getattr(p, field))
-    assert certified > 20 * len(p.pairs)
+    n_pairs = len(kcbp.collide(ring, None, ball, at(0), pairs=True).pairs)
+    assert tracked > 30 and certified > 0.5 * n_pairs * tracked
 
 
 def test_collide_plane_gives_the_vertices_below_a_plane_and_a_memory_keeps_them(cube):
