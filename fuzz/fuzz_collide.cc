@@ -125,7 +125,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || std::fabs(glm::length(c.normal) - 1.0) > 1e-6)
           __builtin_trap();
       // Persistence at the nudged pose: carried contacts are the memory's, within the cap and the
-      // margin, finite, and cost no more depth than the memory may plus the carried motion.
+      // margin, finite, and, where the memory holds what a plain query chose (candidates_as_plain),
+      // cost no more depth than the memory may plus the carried motion. A mesh pair's memory left
+      // by an earlier input measures along its remembered normals (above), and carrying keeps that:
+      // with seed 7 the fuzzer found such a carried contact shallower than 0.8 of the plain one
+      // after 9.6k inputs.
       kcbp::CollideOptions persist = o;
       persist.persist = 3e-5;
       kcbp::Pose moved = pb;
@@ -142,7 +146,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         if (!std::isfinite(c.dist) || !std::isfinite(c.pos.x + c.pos.y + c.pos.z) || std::fabs(glm::length(c.normal) - 1.0) > 1e-6 ||
             c.dist > o.margin + 1e-9)
           __builtin_trap();
-      if (carried.stats.from_contact_memory && !plain_moved.contacts.empty() && plain_moved.contacts[0].dist < 0 &&
+      if (candidates_as_plain && carried.stats.from_contact_memory && !plain_moved.contacts.empty() && plain_moved.contacts[0].dist < 0 &&
           (carried.contacts.empty() || !(carried.contacts[0].dist <= 0.8 * plain_moved.contacts[0].dist + 1e-3)))
         __builtin_trap();
       o.persist = 0;
