@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "kcbp/error.h"
@@ -75,24 +76,32 @@ void scan_scalar(const SupportProblem& pr, size_t g, size_t begin, size_t end, s
 }
 
 #if defined(__x86_64__)
+// The normals as structure of arrays, padded with zeros to whole sweeps of scan_avx2: laid out
+// once per search rather than once per group (measured: for a BVH's leaves, groups of a dozen
+// points, laying them out was a third of the scan).
+struct PackedNormals {
+  static constexpr size_t kSweep = 16;  // 4 blocks of 4 lanes
+  std::vector<double> x, y, z;
+  explicit PackedNormals(const SupportProblem& pr) {
+    const size_t n = (pr.num_normals + kSweep - 1) / kSweep * kSweep;
+    x.assign(n, 0.0), y.assign(n, 0.0), z.assign(n, 0.0);
+    for (size_t j = 0; j < pr.num_normals; ++j) x[j] = pr.normals[j].x, y[j] = pr.normals[j].y, z[j] = pr.normals[j].z;
+  }
+};
+
 // Normals in blocks of 4 (one AVX register per coordinate). Points are visited in increasing
 // position, so a strict > keeps the first maximum; for sorted member lists and the implicit group
 // that is the lowest index. Unsorted member lists fall back to the tie-aware merge afterwards.
-__attribute__((target("avx2"))) void scan_avx2(const SupportProblem& pr, size_t g, size_t begin, size_t end,
-                                               size_t j0, size_t nj, double* best, uint32_t* best_i) {
+__attribute__((target("avx2"))) void scan_avx2(const SupportProblem& pr, const PackedNormals& normals, size_t g, size_t begin,
+                                               size_t end, double* best, uint32_t* best_i) {
   constexpr size_t kLanes = 4, kBlocks = 4;  // 16 normals per sweep keeps state in registers
+  const size_t nj = pr.num_normals;
   for (size_t jb = 0; jb < nj; jb += kLanes * kBlocks) {
     const size_t blocks = std::min(kBlocks, (nj - jb + kLanes - 1) / kLanes);
-    alignas(32) double nx[kBlocks][kLanes], ny[kBlocks][kLanes], nz[kBlocks][kLanes];
-    for (size_t b = 0; b < kBlocks; ++b)
-      for (size_t l = 0; l < kLanes; ++l) {
-        const size_t j = jb + b * kLanes + l;
-        const glm::dvec3 n = j < nj ? pr.normals[j0 + j] : glm::dvec3(0.0);
-        nx[b][l] = n.x, ny[b][l] = n.y, nz[b][l] = n.z;
-      }
     __m256d vx[kBlocks], vy[kBlocks], vz[kBlocks], vbest[kBlocks], vidx[kBlocks];
     for (size_t b = 0; b < blocks; ++b) {
-      vx[b] = _mm256_load_pd(nx[b]), vy[b] = _mm256_load_pd(ny[b]), vz[b] = _mm256_load_pd(nz[b]);
+      const size_t j = jb + b * kLanes;  // padded: the lanes past nj hold zero normals, never read back
+      vx[b] = _mm256_loadu_pd(&normals.x[j]), vy[b] = _mm256_loadu_pd(&normals.y[j]), vz[b] = _mm256_loadu_pd(&normals.z[j]);
       vbest[b] = _mm256_set1_pd(kEmptyOffset);
       vidx[b] = _mm256_set1_pd(-1.0);  // point index as a double: exact below 2^53
     }
@@ -164,6 +173,10 @@ class FastSearch final : public SupportSearch {
     // Items of one group are contiguous; merge partials of split groups, write whole groups directly.
     std::vector<double> part_v(items.size() * k);
     std::vector<uint32_t> part_i(items.size() * k);
+#if defined(__x86_64__)
+    const bool avx2 = has_avx2();
+    const std::optional<PackedNormals> packed = avx2 ? std::optional<PackedNormals>(std::in_place, pr) : std::nullopt;
+#endif
     auto run = [&](size_t first, size_t step) {
       for (size_t t = first; t < items.size(); t += step) {
         const Item& it = items[t];
@@ -173,8 +186,8 @@ class FastSearch final : public SupportSearch {
         std::fill(bi, bi + k, SupportResult::kInvalidIndex);
         const bool sorted = members_sorted(pr, it.g);
 #if defined(__x86_64__)
-        if (has_avx2() && sorted) {
-          scan_avx2(pr, it.g, it.begin, it.end, 0, k, bv, bi);
+        if (avx2 && sorted) {
+          scan_avx2(pr, *packed, it.g, it.begin, it.end, bv, bi);
           continue;
         }
 #endif
