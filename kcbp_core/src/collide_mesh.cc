@@ -138,7 +138,7 @@ struct Query {
       if (track) bound(g - slop);
       return false;
     }
-    const glm::vec3 ca_in_b(f.apply_inverse(ca));
+    const glm::vec3 ca_in_b(rt * (ca - f.translation));  // f.apply_inverse(ca), its transpose made once per query
     if (const float g = slabs_b.largest_gap(b.node_offsets(ib), ca_in_b, na.half); g > fsep) {
       if (track) bound(g - slop);
       return false;
