@@ -94,7 +94,7 @@ struct Query {
   // Intersecting pairs a list's certificate vouched for (run_candidates): indices into `pairs`,
   // whose segments are not computed (refresh_certified computes them where contacts are generated).
   std::vector<uint32_t>* certified = nullptr;
-  double certificate_slack = 0;  // B's points' rounding in A's frame, taken off every certificate
+  double certificate_slack = 0;  // the points' rounding in A's frame, taken off every certificate
   bool certify_pairs = false;    // make certificates (CandidateCache::last_tracked)
   // A lower bound on the distance between the meshes: the least gap over every culled node
   // pair, triangle and triangle pair (valid when the query finds no contact). Only tracked by
@@ -596,7 +596,10 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   q.slop = a.cull_slop + b.cull_slop;
   scratch.certified.clear();
   q.certified = &scratch.certified;
-  q.certificate_slack = 1e-12 * (glm::length(f.translation) + reach_b);
+  // Every point a certificate reads lies within this of A's origin (B's within |t| + reach_b),
+  // and rounds by far less than a millionth of a millionth of it.
+  const BvhNode& root_a = a.nodes[0];
+  q.certificate_slack = 1e-12 * (glm::length(glm::dvec3(root_a.center)) + double(root_a.radius) + glm::length(f.translation) + reach_b);
   bool lasting_list = false;  // from a list that lasts kLastingQueries at the pair's pace
   double list_motion = 0;     // from a list: the motion since it was made
   if (cache && !o.boolean_only) {
