@@ -50,7 +50,9 @@ def collide(mesh_a, pose_a, b, pose_b, margin=0.0, max_contacts=4, pairs=False, 
     max_contacts. The GIL is released during the query.
 
     cache: a kcbp.Cache kept with this pair of shapes while they move along a trajectory (temporal
-    coherence, as the plugin does per pair): the same answers, faster at rest or apart.
+    coherence, as the plugin does per pair): the same answers, faster at rest or apart. While
+    tracking (below) answers a pair of meshes, its cache also certifies the triangle pairs that stay
+    intersecting and skips their exact tests (stats["certified"] counts them).
 
     memory: a kcbp.ContactMemory kept with this pair along a trajectory (as the plugin does per
     pair): a resting contact keeps its contact set from query to query instead of re-choosing it,
