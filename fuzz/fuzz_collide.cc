@@ -1,7 +1,8 @@
 // libFuzzer: BVH queries under arbitrary poses, margins and caps, mesh against mesh and mesh
 // against every primitive. Contacts must be finite, unit-normal, within the cap and the margin;
-// with a candidate cache (kept across inputs, and asked again after a small move) they must be
-// the plain query's, bit for bit.
+// with a candidate cache (kept across inputs, and asked again after a small move, and along a
+// short creep with memory and tracking, where it certifies intersecting pairs) they must be the
+// plain query's, bit for bit.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -102,6 +103,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       query(moved, plain_moved, nullptr);
       query(moved, cached, &cache);
       if (!same(plain_moved, cached)) __builtin_trap();
+    }
+    if ((mode & 32) && (mode & 7) == 0 && !o.boolean_only) {
+      // Certified pairs (collide_mesh.cc): a short creep from this pose, with a memory and
+      // tracking, from a cache kept across inputs against the plain query with its own memory
+      // (both memories see the same queries): every answer the same, bit for bit. Tracking wants
+      // no pairs listed; lists last at this pace, so pairs found intersecting again are certified.
+      static kcbp::CandidateCache creep_cache;
+      static kcbp::ContactMemory plain_memory, cached_memory;
+      kcbp::CollideOptions t = o;
+      t.track = 2e-4, t.want_pairs = false;
+      for (int s = 0; s < 8; ++s) {
+        kcbp::Pose p = pb;
+        p.translation += glm::dvec3(std::isfinite(nudge) ? 1e-3 * nudge * s : 0.0);
+        kcbp::CollideResult plain_t, cached_t;
+        kcbp::collide(*shapes.ring, pa, *shapes.ball, p, t, plain_t, nullptr, &plain_memory);
+        kcbp::collide(*shapes.ring, pa, *shapes.ball, p, t, cached_t, &creep_cache, &cached_memory);
+        if (!same(plain_t, cached_t) || plain_t.stats.tracked != cached_t.stats.tracked) __builtin_trap();
+      }
     }
     if (mode & 64) {
       // With a memory: what it keeps stays within the cap, a penetration stays one, and it holds
