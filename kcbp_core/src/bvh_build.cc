@@ -16,6 +16,7 @@
 #include "kcbp/bvh.h"
 #include "kcbp/clip_polytope.h"
 #include "kcbp/error.h"
+#include "float_round.h"
 #include "orient.h"
 #include "kcbp/mesh_limits.h"
 #include "kcbp/sphere_partition.h"
@@ -24,6 +25,8 @@ namespace kcbp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using detail::round_down;
+using detail::round_up;
 
 // Meshes of this many triangles build their surface on a second thread (build_mesh_bvh).
 constexpr size_t kParallelFrom = 1000;
@@ -63,23 +66,6 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
   return n;
 }
 
-// The float nearest d on the side away from d's interior: a float box or slab that holds the
-// double one. Without branches (the float is below d about half the time, unpredictably:
-// measured, a branch there was a tenth of a 5k-triangle build): the next float is one step of
-// the bit pattern away from zero for |f| > 0, the smallest subnormal from zero.
-float next_float_up(float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, 4);
-  const uint32_t up = f > 0 ? u + 1 : f < 0 ? u - 1 : 1u;
-  float g;
-  std::memcpy(&g, &up, 4);
-  return g;
-}
-float round_up(double d) {
-  const float f = static_cast<float>(d);
-  return static_cast<double>(f) < d ? next_float_up(f) : f;  // NaN and infinities stay
-}
-float round_down(double d) { return -round_up(-d); }
 
 std::vector<glm::dvec3> node_normals(const TriMesh& mesh, const MeshBvhOptions& o) {
   if (o.normals == NodeNormals::kMeshKcbp) {

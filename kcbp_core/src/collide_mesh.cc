@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "coherence.h"
+#include "float_round.h"
 #include "collide_internal.h"
 #include "kcbp/error.h"
 #include "kcbp/gjk.h"
@@ -363,7 +364,7 @@ struct Query {
       if (gaps[c] < 0) {
         // A certificate, made at the last query's pose or before: what is left of it after B's
         // motion since that query (certify).
-        const float left = rounded_down(-double(gaps[c]) - step);
+        const float left = detail::round_down(-double(gaps[c]) - step);  // rounded down: what is left stays a certificate
         if (left > 0) {
           // Still intersecting: the pair the exact test would give, its segment left to
           // refresh_certified (measured: on the bowl stack's resting steps the exact tests of
@@ -414,16 +415,8 @@ struct Query {
   // measured[c] is then 2: not tried again on this list.
   void certify(size_t c, const Tri& ta, const Tri& tb, double step, std::vector<float>& gaps, std::vector<uint8_t>& measured) {
     if (measured[c] == 2 || measured[c]++ == 0) return;
-    const float d = rounded_down(tri_tri_robustness(ta, tb) - certificate_slack);
+    const float d = detail::round_down(tri_tri_robustness(ta, tb) - certificate_slack);
     if (d > 2 * step) gaps[c] = -d, measured[c] = 1;  // 1: certified again when this one runs out
-  }
-
-  // The float nearest x from below (0 for x <= 0 or NaN): what is left of a certificate stays one.
-  static float rounded_down(double x) {
-    if (!(x > 0)) return 0.0f;
-    float d = float(x);
-    if (double(d) > x) d = std::nextafter(d, 0.0f);
-    return d;
   }
 
   // The segments of the pairs found by their certificates, for contact generation: each one's
@@ -623,9 +616,14 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   } else {
     q.run();
   }
-  out.intersect = !pairs.empty();
-  if (o.want_pairs)
-    for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
+  // The intersecting pairs into the result (again where a failed certificate dropped one below).
+  auto report_pairs = [&] {
+    out.intersect = !pairs.empty();
+    out.pairs.clear();
+    if (o.want_pairs)
+      for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
+  };
+  report_pairs();
   if (o.boolean_only) {
     if (memory) memory->count = 0;
     return 0;
@@ -637,10 +635,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   } else if (!pairs.empty()) {
     if (!scratch.certified.empty() && q.refresh_certified()) {  // a certificate failed: the exact tests' answer instead
       if (pair_set != 0) pair_set = detail::pair_set_fingerprint(pairs);
-      out.intersect = !pairs.empty();
-      out.pairs.clear();
-      if (o.want_pairs)
-        for (const auto& p : pairs) out.pairs.push_back({static_cast<int32_t>(p.ta), static_cast<int32_t>(p.tb)});
+      report_pairs();
     }
     detail::penetration_candidates(a, b, f, pairs, cands, memory);
   } else {
