@@ -190,13 +190,13 @@ struct CandidateCache {
   // The certificate of a mesh-mesh pair apart: the separation proven at that pose (B in A's frame).
   bool apart = false;
   double apart_separation = 0;
+  glm::dmat3 apart_rotation{1.0};
+  glm::dvec3 apart_translation{0.0};
   // Mesh-mesh: the pair's last query was answered by tracking (CollideOptions::track), so the next
   // one likely is too: only then are intersecting pairs certified (see `measured`), whose tests
   // the certificates then skip; where contacts are generated every step, each certified pair
   // is tested again for its segment anyway and the certificate is pure cost.
   bool last_tracked = false;
-  glm::dmat3 apart_rotation{1.0};
-  glm::dvec3 apart_translation{0.0};
   void clear() { valid = false, candidates.clear(), gaps.clear(), measured.clear(); }
 };
 
