@@ -105,7 +105,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!same(plain_moved, cached)) __builtin_trap();
     }
     if ((mode & 32) && (mode & 7) == 0 && !o.boolean_only) {
-      // Certified pairs (collide_mesh.cc): a short creep from this pose, with a memory and
+      // Certified pairs (collide_mesh.cc): a 5-step creep from this pose, with a memory and
       // tracking, from a cache kept across inputs against the plain query with its own memory
       // (both memories see the same queries): every answer the same, bit for bit. Tracking wants
       // no pairs listed; lists last at this pace, so pairs found intersecting again are certified.
@@ -113,7 +113,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       static kcbp::ContactMemory plain_memory, cached_memory;
       kcbp::CollideOptions t = o;
       t.track = 2e-4, t.want_pairs = false;
-      for (int s = 0; s < 8; ++s) {
+      for (int s = 0; s < 5; ++s) {  // listed at 0, found intersecting at 1 and 2 (certified), skipped at 3 and 4
         kcbp::Pose p = pb;
         p.translation += glm::dvec3(std::isfinite(nudge) ? 1e-3 * nudge * s : 0.0);
         kcbp::CollideResult plain_t, cached_t;
