@@ -107,6 +107,12 @@ struct Query {
   double gap = INFINITY, slop = 0;
   void bound(double g) { gap = std::min(gap, g); }
 
+  // B's triangle t in A's frame, its corners through the query's vertex cache.
+  Tri triangle_b(uint32_t t) {
+    const auto& iv = b.triangles[t];
+    return {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+  }
+
   bool overlap(uint32_t ia, uint32_t ib) {
     ++stats.node_tests;
     const BvhNode &na = a.nodes[ia], &nb = b.nodes[ib];
@@ -172,8 +178,7 @@ struct Query {
     for (uint32_t j = 0; j < nb.count; ++j) {
       Kept& k = kb[nkb];
       k.id = b.leaf_triangles[nb.first + j];
-      const auto& tv = b.triangles[k.id];
-      k.t = {{b_in_a.get(b, f, tv[0]), b_in_a.get(b, f, tv[1]), b_in_a.get(b, f, tv[2])}};
+      k.t = triangle_b(k.id);
       k.lo = box_low(k.t), k.hi = box_high(k.t);
       if (!box_apart(k.lo, k.hi, ca - ea, ca + ea)) ++nkb;
       else if (track) bound(box_gap(k.lo, k.hi, ca - ea, ca + ea) + s);  // ea holds s
@@ -257,8 +262,7 @@ struct Query {
       return false;
     }
     l.ta = detail::triangle(a, pair.first);
-    const auto& iv = b.triangles[pair.second];
-    l.tb = {{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+    l.tb = triangle_b(pair.second);
     l.lo_a = box_low(l.ta) - cull, l.hi_a = box_high(l.ta) + cull;
     l.lo_b = box_low(l.tb), l.hi_b = box_high(l.tb);
     if (box_apart(l.lo_b, l.hi_b, l.lo_a, l.hi_a)) {
@@ -428,8 +432,7 @@ struct Query {
     for (uint32_t i : *certified) {
       IntersectPair& p = pairs[i];
       const Tri ta = detail::triangle(a, p.ta);
-      const auto& iv = b.triangles[p.tb];
-      const Tri tb{{b_in_a.get(b, f, iv[0]), b_in_a.get(b, f, iv[1]), b_in_a.get(b, f, iv[2])}};
+      const Tri tb = triangle_b(p.tb);
       TriTriOutput seg;
       ++stats.triangle_tests;
       if (tri_tri_intersect(ta, a.triangle_cross[p.ta], tb, &seg)) p.p = seg.p, p.q = seg.q;
