@@ -47,6 +47,10 @@ constexpr double kDeepEnough = 0.8;  // the kept set must hold a contact at leas
 // the tolerance since the last query (see persisted_contacts).
 constexpr double kPersistStep = 0.1;
 
+// A remembered normal that is one (the memory may come from a state set by hand, holding anything;
+// false for NaN and infinities too).
+bool unit_normal(const glm::dvec3& n) { return std::abs(glm::dot(n, n) - 1) < 1e-9; }
+
 }  // namespace
 
 bool remembered_contacts(const std::vector<ContactCandidate>& cands, int max_contacts, double spacing,
@@ -104,7 +108,7 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
   // made MuJoCo's accelerations blow up).
   for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
     const glm::dvec3 &on_a = memory->in_a[k], &in_b = memory->in_b[k], &n = memory->normal[k];
-    const bool sane = std::abs(memory->dist[k]) <= size + o.margin && std::abs(glm::dot(n, n) - 1) < 1e-9 && glm::length(in_b) <= reach + size &&
+    const bool sane = std::abs(memory->dist[k]) <= size + o.margin && unit_normal(n) && glm::length(in_b) <= reach + size &&
                       glm::length(f.apply(in_b) - on_a) <= size;  // false for NaN and infinities too
     if (!sane) return false;
   }
@@ -162,7 +166,7 @@ bool tracked_contacts(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
     const bool of_b = memory->vert_b[k] >= 0;
     if (of_b == (memory->vert_a[k] >= 0) || !(memory->dist[k] < 0 && -memory->dist[k] <= size)) return false;  // a vertex of one side, inside
     const glm::dvec3& n = memory->normal[k];
-    if (!(std::abs(glm::dot(n, n) - 1) < 1e-9)) return false;  // a unit normal (a state set by hand may hold anything)
+    if (!unit_normal(n)) return false;
     const double t_max = 2 * -memory->dist[k] + 4 * motion + 1e-6 * size;
     int32_t hit = -1;
     Contact& c = found[k];
