@@ -20,7 +20,7 @@ struct InstanceConfig {
   int k = 26;               // planes per node volume, [4, 1024]
   int keep = -1;            // the thesis's a (largest hull faces kept as normals); -1: min(6, k / 4)
   int grid = 10;            // the thesis's xi (approximate-hull grid cells per side), [1, 1000]
-  int leaf = 4;             // triangles per leaf, [1, 64]
+  int leaf = 8;             // triangles per leaf, [1, 64] (MeshBvhOptions::leaf)
   std::string backend = "auto";  // support search: auto, cpu, gl-zbuffer, gl-pingpong, gl-compute
   std::string gl = "auto";       // GL context for the gl-* backends: auto, egl, osmesa
   // BVH topology quality (kcbp::MeshBvhOptions::quality): low, medium, high. Low by default:

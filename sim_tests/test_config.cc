@@ -27,7 +27,7 @@ TEST_F(ConfigTest, EveryKeyAcceptsAGoodValue) {
   std::string error;
   ModelPtr m = LoadXmlString(TorusBallXml(R"(
       <config key="k" value="14"/> <config key="keep" value="3"/> <config key="grid" value="8"/>
-      <config key="leaf" value="8"/> <config key="backend" value="cpu"/> <config key="gl" value="auto"/>
+      <config key="leaf" value="6"/> <config key="backend" value="cpu"/> <config key="gl" value="auto"/>
       <config key="maxcontact" value="2"/> <config key="vis_depth" value="3"/>
       <config key="vis_geom" value="1"/> <config key="verbose" value="0"/> <config key="memory" value="true"/>
       <config key="persist" value="1e-4"/> <config key="plane" value="mujoco"/> <config key="track" value="1e-3"/>)"),

@@ -25,7 +25,7 @@ const char* kUsage =
     "  --margin M        also report contacts up to distance M (default 0)\n"
     "  --max-contacts N  contacts after reduction, >= 1 (default 4, MuJoCo's mesh-mesh cap)\n"
     "  -k K              planes per node volume, 4..1024 (default 26)\n"
-    "  --leaf L          triangles per BVH leaf, 1..32 (default 4)\n"
+    "  --leaf L          triangles per BVH leaf, 1..32 (default 8)\n"
     "  --equal-area      equal-area node normals instead of each mesh's own k-CBP normals\n"
     "  --boolean         stop at the first intersecting triangle pair (no contacts)\n"
     "  --pairs           also list the intersecting triangle index pairs\n"

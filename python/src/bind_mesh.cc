@@ -80,7 +80,7 @@ void bind_mesh(nb::module_& m) {
              new (self) PyMesh{std::move(bvh)};
            },
            nb::arg("vertices"), nb::arg("faces"), nb::arg("k") = 26, nb::arg("keep") = nb::none(),
-           nb::arg("grid") = 10, nb::arg("leaf") = 4, nb::arg("normals") = "kcbp", nb::arg("backend") = "auto",
+           nb::arg("grid") = 10, nb::arg("leaf") = 8, nb::arg("normals") = "kcbp", nb::arg("backend") = "auto",
            nb::arg("name") = "mesh")
       .def_prop_ro("name", [](const PyMesh& s) { return s.bvh->name; })
       .def_prop_ro("k", [](const PyMesh& s) { return s.bvh->k(); })
