@@ -49,7 +49,7 @@ struct MeshBvhOptions {
   int grid = 10;    // approximate-hull grid (thesis xi)
   // Triangles per leaf, [1, 64] (Embree caps leaves at 32). Measured against 4 (instructions per
   // query, kcbp collide on kcbp_bench_collide's four pairs, k 26): deep overlaps 5-10% fewer, cold
-  // resting contact 4-10%, a ball sunk 11 mm into the torus ring 14%; compiles 3-4% fewer; the
+  // resting contact 4-10%, a ball sunk 11 mm into the torus ring 14%; compiles 3-5% fewer; the
   // scenes' steps from their candidate caches within 2%. 12 and 16 were no better overall.
   int leaf = 8;
   const SupportSearch* search = nullptr;  // nullptr: the fast CPU search
