@@ -42,8 +42,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmd_collide.cc)
   target_compile_definitions(kcbp PRIVATE KCBP_HAVE_COLLIDE_CLI)
 endif()
 
+# An OBB tree on the same BVH topology: the benchmark's comparison of node volumes (tested too).
+add_library(kcbp_bench_obb STATIC bench/obb_tree.cc)
+target_link_libraries(kcbp_bench_obb PUBLIC kcbp_core)
+
 add_executable(kcbp_bench_collide bench/bench_collide.cc)
-target_link_libraries(kcbp_bench_collide PRIVATE kcbp_core)
+target_link_libraries(kcbp_bench_collide PRIVATE kcbp_core kcbp_bench_obb)
 
 add_executable(kcbp_bench_build bench/bench_build.cc)
 target_link_libraries(kcbp_bench_build PRIVATE kcbp_core)
@@ -55,4 +59,5 @@ if(KCBP_BUILD_TESTS)
   foreach(t ${KCBP_CORE_TESTS})
     kcbp_test(test_${t} tests/test_${t}.cc LIBS kcbp_core)
   endforeach()
+  kcbp_test(test_obb_tree tests/test_obb_tree.cc LIBS kcbp_bench_obb kcbp_core)
 endif()

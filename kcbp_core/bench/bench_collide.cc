@@ -1,5 +1,6 @@
 // kcbp_bench_collide [OUT_DIR] [POSES]: collision query costs on a 5k-triangle icosphere against a
-// 5k-triangle torus and on shipped concave pairs, for k = 14, 26, 44 and each node test.
+// 5k-triangle torus and on shipped concave pairs, for k = 14, 26, 44 and each node test, and for
+// an OBB tree on the same topology and leaves (obb_tree.h: the node volume compared alone).
 // Writes OUT_DIR/<case>_{a,b}.obj, <case>_poses.txt and results.json so that
 // kcbp_core/bench/fcl_compare.py runs FCL on the very same meshes and poses and prints ratios.
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "kcbp/bvh.h"
 #include "kcbp/collide.h"
 #include "kcbp/gjk.h"
+#include "obb_tree.h"
 
 namespace {
 
@@ -123,17 +125,21 @@ Run run_queries(const MeshBvh& a, const MeshBvh& b, const std::vector<Pose>& pos
   return r;
 }
 
-// Cost of one GJK node test: inner nodes of similar size at relative poses that put their
-// centres within the sum of their radii (so some overlap, some do not).
-double gjk_ns(const MeshBvh& a, const MeshBvh& b, double* overlap_rate) {
+// Node pairs to time one node test on: inner nodes of similar size at relative poses that put
+// their centres within the sum of their radii (so some overlap, some do not).
+struct NodePairTest {
+  uint32_t i, j;
+  Pose p;
+};
+
+std::vector<NodePairTest> node_pair_tests(const MeshBvh& a, const MeshBvh& b) {
   std::mt19937 rng(7);
   std::vector<uint32_t> ia, ib;
   for (uint32_t i = 0; i < a.nodes.size(); ++i)
     if (!a.nodes[i].leaf()) ia.push_back(i);
   for (uint32_t i = 0; i < b.nodes.size(); ++i)
     if (!b.nodes[i].leaf()) ib.push_back(i);
-  struct T { uint32_t i, j; Pose p; };
-  std::vector<T> tests;
+  std::vector<NodePairTest> tests;
   std::normal_distribution<double> g;
   for (int t = 0; t < 20000; ++t) {
     const uint32_t i = ia[rng() % ia.size()], j = ib[rng() % ib.size()];
@@ -146,9 +152,14 @@ double gjk_ns(const MeshBvh& a, const MeshBvh& b, double* overlap_rate) {
     p.translation = glm::dvec3(a.nodes[i].center) + dir * reach - p.rotation * glm::dvec3(b.nodes[j].center);
     tests.push_back({i, j, p});
   }
+  return tests;
+}
+
+// Cost of one GJK node test (BVHs built with inner_vertices) and the share that overlaps.
+double gjk_ns(const MeshBvh& a, const MeshBvh& b, const std::vector<NodePairTest>& tests, double* overlap_rate) {
   int overlaps = 0;
   const auto t0 = Clock::now();
-  for (const T& t : tests) {
+  for (const NodePairTest& t : tests) {
     const BvhNode &na = a.nodes[t.i], &nb = b.nodes[t.j];
     PointsSupport sa{&a.node_vertices[na.vert_first], na.vert_count};
     Transformed<PointsSupport> sb{{&b.node_vertices[nb.vert_first], nb.vert_count}, t.p.rotation, t.p.translation};
@@ -161,6 +172,38 @@ double gjk_ns(const MeshBvh& a, const MeshBvh& b, double* overlap_rate) {
   const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / tests.size();
   *overlap_rate = double(overlaps) / tests.size();
   return ns;
+}
+
+// The same for one OBB test (15 axes) of the same node pairs' boxes, the float rotation and
+// translation made per test, as a query would make them once per pose.
+double obb_ns(const bench::ObbTree& a, const bench::ObbTree& b, const std::vector<NodePairTest>& tests, float sep, double* overlap_rate) {
+  std::vector<std::pair<glm::mat3, glm::vec3>> frames;
+  for (const NodePairTest& t : tests) frames.push_back({glm::mat3(t.p.rotation), glm::vec3(t.p.translation)});
+  int overlaps = 0;
+  const auto t0 = Clock::now();
+  for (size_t n = 0; n < tests.size(); ++n)
+    overlaps += bench::obb_overlap(a.boxes[tests[n].i], b.boxes[tests[n].j], frames[n].first, frames[n].second, sep);
+  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / tests.size();
+  *overlap_rate = double(overlaps) / tests.size();
+  return ns;
+}
+
+// The OBB tree's query over poses: medians and mean node and triangle tests.
+Run run_obb(const MeshBvh& a, const bench::ObbTree& ta, const MeshBvh& b, const bench::ObbTree& tb, const std::vector<Pose>& poses,
+            bool first_hit) {
+  Run r;
+  std::vector<double> us;
+  bench::ObbQueryResult res;
+  for (const Pose& p : poses) {
+    const auto t0 = Clock::now();
+    bench::obb_collide(a, ta, b, tb, p, first_hit, res);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    r.node_tests += res.node_tests, r.tri_tests += res.triangle_tests, r.contacts += res.pairs.size();
+  }
+  const double n = std::max<size_t>(poses.size(), 1);
+  r.node_tests /= n, r.tri_tests /= n, r.contacts /= n;
+  r.median_us = median(us);
+  return r;
 }
 
 TriMesh load(const std::string& name) {
@@ -262,7 +305,8 @@ int main(int argc, char** argv) {
       bi.inner_vertices = true;
       const auto ai = build_mesh_bvh(c.a, bi), bbi = build_mesh_bvh(c.b, bi);
       double ovl = 0;
-      const double gns = gjk_ns(*ai, *bbi, &ovl);
+      const std::vector<NodePairTest> node_pairs = node_pair_tests(*ai, *bbi);
+      const double gns = gjk_ns(*ai, *bbi, node_pairs, &ovl);
       const Run ib = run_queries(*ai, *bbi, poses, ob), iff = run_queries(*ai, *bbi, poses, of);
       const double inner_build_ms = bvh_stats(*ai).build_ms + bvh_stats(*bbi).build_ms;
       const BvhStats sa = bvh_stats(*a), sb = bvh_stats(*b);
@@ -277,6 +321,7 @@ int main(int argc, char** argv) {
       std::printf("%-16s %4s %6s %9s %6s %10s | %10s %8s %7s %7s | %10.2f %8.1f %8.1f |   (%zu resting poses, 1e-3 deep; from a candidate cache: %.2f us first, %.2f us after)\n", "", "", "", "", "", "",
                   "", "", "", "", rs.median_us, rs.node_tests, rs.tri_tests, shallow.size(), cached_median, steady_median);
       // Node-test variants at k = 26 (the cascade's levels).
+      std::string obb_json;
       if (k == 26) {
         for (auto [nt, label] : {std::pair{NodeTest::kSphere, "sphere"}, std::pair{NodeTest::kSlabs, "slabs"}}) {
           CollideOptions v = of;
@@ -287,13 +332,36 @@ int main(int argc, char** argv) {
           std::printf("%-16s %4s %6s %9s %6s %10s | %10.2f %8.1f %7s %7.1f | %10.2f %8.1f %8.1f |   (node test: %s only)\n", "", "", "", "", "", "",
                       xb.median_us, xb.node_tests, "-", xb.tri_tests, xf.median_us, xf.node_tests, xf.tri_tests, label);
         }
+        // An OBB tree on the same topology and leaves: node volumes compared alone. Its full
+        // column lists all intersecting pairs and makes no contacts (kcbp's makes 4 from them).
+        const auto f0 = Clock::now();
+        const bench::ObbTree oa = bench::build_obb_tree(*a), obt = bench::build_obb_tree(*b);
+        const double obb_fit_ms = std::chrono::duration<double, std::milli>(Clock::now() - f0).count();
+        run_obb(*a, oa, *b, obt, poses, true);  // warm up
+        const Run ob1 = run_obb(*a, oa, *b, obt, poses, true), oball = run_obb(*a, oa, *b, obt, poses, false);
+        const Run obs = run_obb(*a, oa, *b, obt, shallow, false);
+        double obb_ovl = 0;
+        const bench::ObbTree oai = bench::build_obb_tree(*ai), obi = bench::build_obb_tree(*bbi);
+        const double ons = obb_ns(oai, obi, node_pairs, float(ai->cull_slop + bbi->cull_slop), &obb_ovl);
+        const double obb_bytes = sizeof(BvhNode) + sizeof(bench::Obb);  // its node: the BVH's links and leaf range, and the box
+        std::printf("%-16s %4s %6s %9.2f %6.0f %10s | %10.2f %8.1f %7s %7.1f | %10.2f %8.1f %8.1f | %8.1f %7.2f   (OBB tree, same topology; all pairs, no contacts; fit only in build)\n",
+                    "", "", "", obb_fit_ms, obb_bytes, "", ob1.median_us, ob1.node_tests, "-", ob1.tri_tests, oball.median_us, oball.node_tests,
+                    oball.tri_tests, ons, obb_ovl);
+        std::printf("%-16s %4s %6s %9s %6s %10s | %10s %8s %7s %7s | %10.2f %8.1f %8.1f |   (OBB tree on the resting poses, all pairs)\n", "", "", "", "", "", "",
+                    "", "", "", "", obs.median_us, obs.node_tests, obs.tri_tests);
+        obb_json = ", \"obb\": {\"fit_ms\": " + std::to_string(obb_fit_ms) + ", \"bool_us\": " + std::to_string(ob1.median_us) +
+                   ", \"all_us\": " + std::to_string(oball.median_us) + ", \"shallow_all_us\": " + std::to_string(obs.median_us) +
+                   ", \"node_tests_bool\": " + std::to_string(ob1.node_tests) + ", \"node_tests_all\": " + std::to_string(oball.node_tests) +
+                   ", \"tri_tests_all\": " + std::to_string(oball.tri_tests) + ", \"node_tests_shallow\": " + std::to_string(obs.node_tests) +
+                   ", \"obb_ns\": " + std::to_string(ons) + "}";
       }
       json << (first_json ? "" : ",\n") << "  {\"case\": \"" << c.name << "\", \"k\": " << k << ", \"poses\": " << poses.size()
            << ", \"build_ms\": " << build_ms << ", \"build_a_ms\": " << sa.build_ms << ", \"build_b_ms\": " << sb.build_ms
            << ", \"bool_us\": " << rb.median_us << ", \"full4_us\": " << rf.median_us << ", \"node_tests_bool\": " << rb.node_tests
            << ", \"node_tests_full\": " << rf.node_tests << ", \"gjk_ns\": " << gns << ", \"inner_gjk_build_ms\": " << inner_build_ms << ", \"inner_gjk_bool_us\": " << ib.median_us
            << ", \"inner_gjk_full4_us\": " << iff.median_us << ", \"bytes_per_node\": " << sa.bytes_per_node
-           << ", \"shallow_full4_us\": " << rs.median_us << ", \"shallow_cached_us\": " << cached_median << ", \"shallow_steady_us\": " << steady_median << "}";
+           << ", \"shallow_full4_us\": " << rs.median_us << ", \"shallow_cached_us\": " << cached_median << ", \"shallow_steady_us\": " << steady_median
+           << ", \"tri_tests_full\": " << rf.tri_tests << ", \"node_tests_shallow\": " << rs.node_tests << obb_json << "}";
       first_json = false;
     }
   }

@@ -108,6 +108,12 @@ def main(out_dir):
                   f" {fa:10.1f} {statistics.median(ncont):8.0f} {r['full4_us']:10.1f} {r['full4_us'] / fa:6.2f}")
         print(f"{'':16}     FCL agrees on intersection for {hits}/{len(objs)} poses (all were chosen intersecting by kcbp)")
         for k, r in sorted(ks.items()):
+            if "obb" in r:  # kcbp's own OBB tree on its topology (all pairs, no contacts)
+                o = r["obb"]
+                print(f"{'':16} {k:3} OBB tree on kcbp's topology: bool {o['bool_us']:.2f} us ({o['bool_us'] / fb:.2f} of FCL),"
+                      f" all pairs {o['all_us']:.1f} us ({o['all_us'] / fa:.2f}), resting all pairs {o['shallow_all_us']:.1f} us"
+                      f" ({o['shallow_all_us'] / fs:.2f})")
+        for k, r in sorted(ks.items()):
             if "shallow_full4_us" in r and sa_us:
                 print(f"{'':16} {k:3} resting contact ({len(shallow)} poses): FCL all {fs:.1f} us, kcbp full4 {r['shallow_full4_us']:.1f} us"
                       f" ({r['shallow_full4_us'] / fs:.2f}), from a candidate cache {r['shallow_cached_us']:.1f} us ({r['shallow_cached_us'] / fs:.2f}) first, "
