@@ -27,6 +27,7 @@ add_library(kcbp_core STATIC
   src/contact_reduce.cc
   src/contact_memory.cc
   src/mesh_contacts.cc
+  src/obb.cc
   src/patch_normal.cc
   src/primitive_sdf.cc
   src/triangle_tests.cc

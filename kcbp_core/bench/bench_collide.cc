@@ -182,7 +182,7 @@ double obb_ns(const bench::ObbTree& a, const bench::ObbTree& b, const std::vecto
   int overlaps = 0;
   const auto t0 = Clock::now();
   for (size_t n = 0; n < tests.size(); ++n)
-    overlaps += bench::obb_overlap(a.boxes[tests[n].i], b.boxes[tests[n].j], frames[n].first, frames[n].second, sep);
+    overlaps += obb_overlap(a.boxes[tests[n].i], b.boxes[tests[n].j], frames[n].first, frames[n].second, sep);
   const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / tests.size();
   *overlap_rate = double(overlaps) / tests.size();
   return ns;
@@ -343,7 +343,7 @@ int main(int argc, char** argv) {
         double obb_ovl = 0;
         const bench::ObbTree oai = bench::build_obb_tree(*ai), obi = bench::build_obb_tree(*bbi);
         const double ons = obb_ns(oai, obi, node_pairs, float(ai->cull_slop + bbi->cull_slop), &obb_ovl);
-        const double obb_bytes = sizeof(BvhNode) + sizeof(bench::Obb);  // its node: the BVH's links and leaf range, and the box
+        const double obb_bytes = sizeof(BvhNode) + sizeof(Obb);  // its node: the BVH's links and leaf range, and the box
         std::printf("%-16s %4s %6s %9.2f %6.0f %10s | %10.2f %8.1f %7s %7.1f | %10.2f %8.1f %8.1f | %8.1f %7.2f   (OBB tree, same topology; all pairs, no contacts; fit only in build)\n",
                     "", "", "", obb_fit_ms, obb_bytes, "", ob1.median_us, ob1.node_tests, "-", ob1.tri_tests, oball.median_us, oball.node_tests,
                     oball.tri_tests, ons, obb_ovl);

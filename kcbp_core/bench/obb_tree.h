@@ -16,24 +16,15 @@
 
 #include "kcbp/bvh.h"
 #include "kcbp/collide.h"
+#include "kcbp/obb.h"
 
 namespace kcbp::bench {
-
-struct Obb {
-  glm::vec3 center{0.f};
-  glm::mat3 axes{1.f};  // columns: unit box axes in the mesh frame
-  glm::vec3 half{0.f};  // half extents along the axes
-};
 
 struct ObbTree {
   std::vector<Obb> boxes;  // one per MeshBvh node, same index
 };
 
 ObbTree build_obb_tree(const MeshBvh& bvh);
-
-// True when the boxes (a in A's frame, b in B's frame; B in A's frame is rotation r, translation
-// t) come within `sep` of each other along none of the 15 axes' separations.
-bool obb_overlap(const Obb& a, const Obb& b, const glm::mat3& r, const glm::vec3& t, float sep);
 
 struct ObbQueryResult {
   bool intersect = false;

@@ -342,6 +342,9 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     if (n.leaf()) {
       for (uint32_t m = group_begin[g]; m < group_begin[g + 1]; ++m) verts.push_back(b.vertices[members[m]]);
       ++g;
+      if (b.leaf_boxes.empty()) b.leaf_boxes.reserve(b.stats.leaves);
+      n.box = static_cast<uint32_t>(b.leaf_boxes.size());
+      b.leaf_boxes.push_back(fit_obb(verts, b.cull_slop));
     } else if (!options.inner_vertices) {
       // No support points: the sphere below still bounds the node's k-CBP via its box corners.
       for (int c = 0; c < 8; ++c)
@@ -375,7 +378,7 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
   b.stats.non_orientable_pieces = static_cast<int>(orientation.non_orientable);
   b.stats.open_pieces_turned = static_cast<int>(orientation.open_turned);
   b.stats.nodes = static_cast<int>(nn);
-  b.stats.bytes_per_node = static_cast<double>(nn * sizeof(BvhNode) + b.offsets.size() * sizeof(float) +
+  b.stats.bytes_per_node = static_cast<double>(nn * sizeof(BvhNode) + b.offsets.size() * sizeof(float) + b.leaf_boxes.size() * sizeof(Obb) +
                                                b.node_vertices.size() * sizeof(glm::vec3) + b.parent.size() * sizeof(uint32_t)) /
                            static_cast<double>(nn);  // nn >= 1: a mesh has a triangle, so a root
   b.stats.mean_node_vertices = static_cast<double>(b.node_vertices.size()) / static_cast<double>(nn);

@@ -1,7 +1,8 @@
 // Mesh against mesh: simultaneous descent of the two BVHs in A's frame, node pairs culled by
-// bounding spheres, then the two node boxes along A's axes, then each node's box against the
-// other's k slabs, then GJK between the two k-CBPs where both have support points (inner nodes
-// built with inner_vertices); leaf pairs by per-triangle box tests and exact triangle-triangle tests.
+// bounding spheres, then the two node boxes along A's axes, then (inner nodes) each node's box
+// against the other's k slabs and GJK between the two k-CBPs where both have support points (inner
+// nodes built with inner_vertices) or (two leaves) the leaves' oriented boxes; leaf pairs by
+// per-triangle box tests and exact triangle-triangle tests.
 #include <algorithm>
 #include <cmath>
 
@@ -91,6 +92,8 @@ struct Query {
   SlabFrame& slabs_a;     // A's normals, |.| in B's frame
   SlabFrame& slabs_b;     // B's normals, |.| in A's frame
   glm::mat3 abs_r;        // |f.rotation| in float: B's box extents along A's axes
+  glm::mat3 rf;           // f in float, for the leaves' oriented boxes
+  glm::vec3 tf;
   VertexCache& b_in_a;
   // Intersecting pairs a list's certificate vouched for (run_candidates): indices into `pairs`,
   // whose segments are not computed (refresh_certified computes them where contacts are generated).
@@ -133,14 +136,30 @@ struct Query {
     if (o.node_test == NodeTest::kSphere) return true;
     // The two boxes along A's axes, then the boxes against the other mesh's k slabs. Leaf pairs
     // skip the slabs and GJK: the per-triangle box tests of leaf_pair cull as much for less
-    // (measured against GJK on the leaves' points: peg_in_hole -17%, ball_torus -13%, bowl_stack +4%).
+    // (measured against GJK on the leaves' points: peg_in_hole -17%, ball_torus -13%, bowl_stack +4%;
+    // slabs at leaf pairs: -3% to -10% query time on the scene pairs).
     const float fsep = float(node_sep);
     for (int i = 0; i < 3; ++i)
       if (float(std::abs(d[i])) > na.half[i] + ext_b[i] + fsep) {
         if (track) bound(box_gap());
         return false;
       }
-    if (na.leaf() && nb.leaf()) return true;  // slabs there: -3% to -10% query time on the scene pairs
+    // Two leaves: their oriented boxes, whose 15 axes fit a leaf's few triangles where the mesh
+    // frame's box does not (a tilted patch). Measured in instructions per cold query (kcbp
+    // collide on kcbp_bench_collide's poses, k 26): resting contact 8-24% fewer, deep overlaps
+    // 1-30%, boolean 3-38%. Not while a candidate list is recorded: the skin there is wide, few
+    // pairs are culled, and peg_in_hole's landing cost 2% more with it (the bowl stack's 3% less);
+    // without, the first 0.5 s of the ball in the torus, peg in hole and bowl stack take 1.6-4%
+    // fewer, the other scenes within noise. OBBs for inner nodes too (in place of the slabs or
+    // before them) cost 3-17% more per cold query: the k slabs win there.
+    if (na.leaf() && nb.leaf()) {
+      if (record) return true;
+      if (const float g = obb_separation(a.leaf_boxes[na.box], b.leaf_boxes[nb.box], rf, tf, fsep); g > fsep) {
+        if (track) bound(g);
+        return false;
+      }
+      return true;
+    }
     if (const float g = slabs_a.largest_gap(a.node_offsets(ia), glm::vec3(cb), nb.half); g > fsep) {
       if (track) bound(g - slop);
       return false;
@@ -587,7 +606,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) abs_r[c][r] = float(std::abs(f.rotation[c][r]));
   const double sep = o.margin + a.cull_slop + b.cull_slop;
-  Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, b_in_a};
+  Query q{a, b, f, glm::transpose(f.rotation), sep, sep, nullptr, nullptr, o, out.stats, pairs, near, slabs_a, slabs_b, abs_r, glm::mat3(f.rotation), glm::vec3(f.translation), b_in_a};
   q.track = !o.boolean_only;
   q.slop = a.cull_slop + b.cull_slop;
   scratch.certified.clear();

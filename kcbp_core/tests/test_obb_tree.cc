@@ -29,7 +29,7 @@ glm::dmat3 random_rotation(std::mt19937& rng) {
   return r;
 }
 
-std::vector<glm::dvec3> corners(const bench::Obb& box, const glm::dmat3& r, const glm::dvec3& t) {
+std::vector<glm::dvec3> corners(const Obb& box, const glm::dmat3& r, const glm::dvec3& t) {
   std::vector<glm::dvec3> out;
   for (int i = 0; i < 8; ++i) {
     const glm::dvec3 s((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1);
@@ -60,7 +60,7 @@ TEST(ObbTree, BoxTestAgreesWithGjkOnRandomBoxes) {
   std::uniform_real_distribution<double> u(0.1, 1.0), c(-1.0, 1.0);
   int apart = 0, overlapping = 0, edge_only = 0;
   for (int trial = 0; trial < 20000; ++trial) {
-    bench::Obb a, b;
+    Obb a, b;
     a.axes = glm::mat3(random_rotation(rng)), b.axes = glm::mat3(random_rotation(rng));
     a.half = glm::vec3(u(rng), u(rng), u(rng)), b.half = glm::vec3(u(rng), u(rng), u(rng));
     a.center = glm::vec3(c(rng), c(rng), c(rng)), b.center = glm::vec3(c(rng), c(rng), c(rng));
@@ -72,7 +72,7 @@ TEST(ObbTree, BoxTestAgreesWithGjkOnRandomBoxes) {
     in.initial_direction = pa[0] - pb[0];
     in.separation = 1e-3;
     const GjkOutput g = gjk(PointsSupport{fa.data(), 8}, PointsSupport{fb.data(), 8}, in);
-    const bool test = bench::obb_overlap(a, b, glm::mat3(r), glm::vec3(t), 0.f);
+    const bool test = obb_overlap(a, b, glm::mat3(r), glm::vec3(t), 0.f);
     if (g.status == GjkStatus::kSeparated) {
       EXPECT_FALSE(test) << "trial " << trial << ": apart by at least " << g.lower_bound;
       ++apart;
@@ -95,7 +95,7 @@ TEST(ObbTree, EveryBoxHoldsItsNodesTriangles) {
   // within the half extents (padding included).
   for (uint32_t i = 0; i < bvh->nodes.size(); ++i) {
     std::vector<uint32_t> todo{i};
-    const bench::Obb& box = tree.boxes[i];
+    const Obb& box = tree.boxes[i];
     while (!todo.empty()) {
       const BvhNode& n = bvh->nodes[todo.back()];
       todo.pop_back();

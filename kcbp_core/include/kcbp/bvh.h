@@ -17,6 +17,7 @@
 #include <glm/vec3.hpp>
 
 #include "kcbp/collide.h"
+#include "kcbp/obb.h"
 
 namespace kcbp {
 
@@ -26,6 +27,7 @@ struct BvhNode {
   uint32_t child[2] = {kInvalidNode, kInvalidNode};  // both kInvalidNode for a leaf
   uint32_t first = 0, count = 0;        // leaf: triangles leaf_triangles[first .. first + count)
   uint32_t vert_first = 0, vert_count = 0;  // support points node_vertices[vert_first ..); 0: none (no GJK)
+  uint32_t box = kInvalidNode;          // leaf: its oriented box, MeshBvh::leaf_boxes[box]
   glm::vec3 center{0.f};                // mesh frame; centre of the node's AABB
   float radius = 0.f;                   // bounding sphere about center, rounded up
   glm::vec3 half{0.f};                  // half extents of the AABB about center, rounded up (+ cull_slop):
@@ -57,6 +59,7 @@ class MeshBvh {
   std::vector<uint32_t> leaf_triangles;   // triangle indices in leaf order
   std::vector<uint32_t> parent;           // (N) each node's parent, kInvalidNode for the root
   std::vector<uint32_t> leaf_of_triangle; // (T) the leaf holding each triangle: ray casts start there
+  std::vector<Obb> leaf_boxes;            // (leaves) oriented box about each leaf's vertices, see BvhNode::box
   double length_scale = 1.0;  // diagonal of the mesh's AABB; every tolerance is a multiple of it
   double cull_slop = 0.0;     // kCullSlop * (length_scale + largest |coordinate|): float storage error bound
   BvhStats stats;
@@ -67,7 +70,7 @@ class MeshBvh {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return name.capacity() + bytes(vertices) + bytes(triangles) + bytes(triangle_normals) + bytes(triangle_cross) + bytes(weld) +
            bytes(adj_begin) + bytes(adj) + bytes(normals) + bytes(normals_f) + bytes(nodes) + bytes(offsets) + bytes(node_vertices) +
-           bytes(leaf_triangles) + bytes(parent) + bytes(leaf_of_triangle);
+           bytes(leaf_triangles) + bytes(parent) + bytes(leaf_of_triangle) + bytes(leaf_boxes);
   }
   const float* node_offsets(uint32_t node) const { return &offsets[size_t(node) * normals.size()]; }
 };

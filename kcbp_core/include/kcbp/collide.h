@@ -100,6 +100,7 @@ struct Primitive {
 enum class NodeTest {
   kSphere,  // bounding spheres only
   kSlabs,   // + the node boxes along A's axes, each node's box against the other's k slabs
+            //   (two leaves: their oriented boxes instead)
   kGjk,     // + GJK between the two k-CBPs where both have support points (the default); leaf
             //   pairs skip it for per-triangle box tests, measured faster
 };
