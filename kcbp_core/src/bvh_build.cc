@@ -344,7 +344,18 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
       ++g;
       if (b.leaf_boxes.empty()) b.leaf_boxes.reserve(b.stats.leaves);
       n.box = static_cast<uint32_t>(b.leaf_boxes.size());
-      b.leaf_boxes.push_back(fit_obb(verts, b.cull_slop));
+      Obb box = fit_obb(verts, b.cull_slop);
+      // The mesh frame's box where its surface is smaller (an axis-aligned peg's wall): measured,
+      // peg_in_hole's cold resting queries 4.5% fewer instructions, the other pairs within 1%
+      // (by volume instead: flat leaves tie near zero, and the nut's resting queries lost 5%).
+      const glm::dvec3 ext = box_hi[i] - box_lo[i];
+      const glm::dvec3 oext = 2.0 * glm::dvec3(box.half) - 2.0 * b.cull_slop;
+      if (ext.x * ext.y + ext.y * ext.z + ext.z * ext.x < oext.x * oext.y + oext.y * oext.z + oext.z * oext.x) {
+        box.center = glm::vec3(0.5 * (box_lo[i] + box_hi[i]));
+        box.axes = glm::mat3(1.f);
+        for (int a = 0; a < 3; ++a) box.half[a] = float(std::max(box_hi[i][a] - double(box.center[a]), double(box.center[a]) - box_lo[i][a]) + b.cull_slop);
+      }
+      b.leaf_boxes.push_back(box);
     } else if (!options.inner_vertices) {
       // No support points: the sphere below still bounds the node's k-CBP via its box corners.
       for (int c = 0; c < 8; ++c)

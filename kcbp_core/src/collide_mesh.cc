@@ -203,15 +203,20 @@ struct Query {
       else if (track) bound(box_gap(k.lo, k.hi, ca - ea, ca + ea) + s);  // ea holds s
     }
     if (nkb == 0) return false;
-    // A's triangles against B's leaf box, along B's axes (the columns of f.rotation).
-    const glm::dvec3 cb = f.apply(glm::dvec3(nb.center)), eb = glm::dvec3(nb.half) + s;
+    // A's triangles against B's leaf's oriented box, along its axes in A's frame. Measured against
+    // B's mesh-frame leaf box (instructions per cold query, kcbp_bench_collide's pairs): 2-6%
+    // fewer on three pairs, peg_in_hole's deep poses 0.2% more; B's triangles against A's leaf's
+    // oriented box as well cost 0.5-4% more on the deep poses.
+    const Obb& ob = b.leaf_boxes[nb.box];
+    const glm::dvec3 cb = f.apply(glm::dvec3(ob.center)), eb = glm::dvec3(ob.half) + s;
+    const glm::dmat3 ub = f.rotation * glm::dmat3(ob.axes);
     for (uint32_t i = 0; i < na.count; ++i) {
       Kept& k = ka[nka];
       k.id = a.leaf_triangles[na.first + i];
       k.t = detail::triangle(a, k.id);
       bool apart = false;
       for (int axis = 0; axis < 3 && !apart; ++axis) {
-        const glm::dvec3& u = f.rotation[axis];
+        const glm::dvec3& u = ub[axis];
         const double p0 = glm::dot(u, k.t.v[0] - cb), p1 = glm::dot(u, k.t.v[1] - cb), p2 = glm::dot(u, k.t.v[2] - cb);
         const double g = std::max(std::min({p0, p1, p2}) - eb[axis], -eb[axis] - std::max({p0, p1, p2}));
         apart = g > 0;
