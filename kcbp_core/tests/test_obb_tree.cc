@@ -115,6 +115,45 @@ TEST(ObbTree, EveryBoxHoldsItsNodesTriangles) {
 }
 
 // Random poses of B within 0.3 of A's diagonal (the benchmark's spread).
+// The query's own leaf boxes (MeshBvh::leaf_boxes, which cull leaf pairs) hold their leaves'
+// vertices, on a curved mesh, a flat one, a one-triangle mesh and one with a zero-area triangle.
+TEST(ObbTree, LeafBoxesHoldTheirLeavesVertices) {
+  TriMesh flat;
+  flat.name = "flat";
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) flat.vertices.push_back({0.1 * i, 0.07 * j, 0.3});
+  for (uint32_t i = 0; i < 5; ++i)
+    for (uint32_t j = 0; j < 5; ++j) {
+      const uint32_t v = 6 * i + j;
+      flat.triangles.push_back({v, v + 6, v + 1}), flat.triangles.push_back({v + 1, v + 6, v + 7});
+    }
+  TriMesh one;
+  one.name = "one";
+  one.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  one.triangles = {{0, 1, 2}};
+  TriMesh zero = one;
+  zero.name = "zero";
+  zero.vertices.push_back({2, 2, 2});
+  zero.triangles.push_back({3, 3, 3});
+  for (const TriMesh& m : {test::icosphere(3, 0.5), flat, one, zero}) {
+    const auto bvh = build_mesh_bvh(m, {});
+    int leaves = 0;
+    for (const BvhNode& n : bvh->nodes) {
+      if (!n.leaf()) continue;
+      ++leaves;
+      ASSERT_LT(n.box, bvh->leaf_boxes.size()) << m.name;
+      const Obb& box = bvh->leaf_boxes[n.box];
+      for (uint32_t j = 0; j < n.count; ++j)
+        for (uint32_t v : bvh->triangles[bvh->leaf_triangles[n.first + j]]) {
+          const glm::dvec3 d = bvh->vertices[v] - glm::dvec3(box.center);
+          for (int axis = 0; axis < 3; ++axis)
+            EXPECT_LE(std::abs(glm::dot(d, glm::dvec3(box.axes[axis]))), double(box.half[axis])) << m.name;
+        }
+    }
+    EXPECT_EQ(size_t(leaves), bvh->leaf_boxes.size()) << m.name;
+  }
+}
+
 void expect_same_pairs(const TriMesh& ma, const TriMesh& mb, int poses) {
   const auto a = build_mesh_bvh(ma, {}), b = build_mesh_bvh(mb, {});
   const double spread = 0.3 * a->length_scale;
