@@ -147,6 +147,19 @@ void build_adjacency(MeshBvh& b) {
   }
 }
 
+// A leaf's oriented box about its vertices, or its mesh-frame box (centre and half extents, which
+// already hold the slop) where that has the smaller surface (an axis-aligned peg's wall):
+// measured, peg_in_hole's cold resting queries 4.5% fewer instructions, the other pairs within 1%
+// (by volume instead: flat leaves tie near zero, and the nut's resting queries lost 4%).
+Obb leaf_box(const std::vector<glm::dvec3>& verts, const BvhNode& leaf, double slop) {
+  const Obb fitted = fit_obb(verts, slop);
+  auto surface = [](const glm::vec3& h) { return h.x * h.y + h.y * h.z + h.z * h.x; };
+  if (surface(fitted.half) <= surface(leaf.half)) return fitted;
+  Obb box;
+  box.center = leaf.center, box.axes = glm::mat3(1.f), box.half = leaf.half;
+  return box;
+}
+
 }  // namespace
 
 std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvhOptions& options) {
@@ -342,20 +355,6 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     if (n.leaf()) {
       for (uint32_t m = group_begin[g]; m < group_begin[g + 1]; ++m) verts.push_back(b.vertices[members[m]]);
       ++g;
-      if (b.leaf_boxes.empty()) b.leaf_boxes.reserve(b.stats.leaves);
-      n.box = static_cast<uint32_t>(b.leaf_boxes.size());
-      Obb box = fit_obb(verts, b.cull_slop);
-      // The mesh frame's box where its surface is smaller (an axis-aligned peg's wall): measured,
-      // peg_in_hole's cold resting queries 4.5% fewer instructions, the other pairs within 1%
-      // (by volume instead: flat leaves tie near zero, and the nut's resting queries lost 5%).
-      const glm::dvec3 ext = box_hi[i] - box_lo[i];
-      const glm::dvec3 oext = 2.0 * glm::dvec3(box.half) - 2.0 * b.cull_slop;
-      if (ext.x * ext.y + ext.y * ext.z + ext.z * ext.x < oext.x * oext.y + oext.y * oext.z + oext.z * oext.x) {
-        box.center = glm::vec3(0.5 * (box_lo[i] + box_hi[i]));
-        box.axes = glm::mat3(1.f);
-        for (int a = 0; a < 3; ++a) box.half[a] = float(std::max(box_hi[i][a] - double(box.center[a]), double(box.center[a]) - box_lo[i][a]) + b.cull_slop);
-      }
-      b.leaf_boxes.push_back(box);
     } else if (!options.inner_vertices) {
       // No support points: the sphere below still bounds the node's k-CBP via its box corners.
       for (int c = 0; c < 8; ++c)
@@ -374,6 +373,11 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
     n.radius = round_up(std::sqrt(r2) + b.cull_slop);
     for (int a = 0; a < 3; ++a)
       n.half[a] = round_up(std::max(box_hi[i][a] - double(n.center[a]), double(n.center[a]) - box_lo[i][a]) + b.cull_slop);
+    if (n.leaf()) {
+      if (b.leaf_boxes.empty()) b.leaf_boxes.reserve(b.stats.leaves);
+      n.box = static_cast<uint32_t>(b.leaf_boxes.size());
+      b.leaf_boxes.push_back(leaf_box(verts, n, b.cull_slop));
+    }
     n.vert_first = static_cast<uint32_t>(b.node_vertices.size());
     if (!n.leaf() && !options.inner_vertices) continue;  // vert_count 0: GJK skips this node
     n.vert_count = static_cast<uint32_t>(verts.size());
