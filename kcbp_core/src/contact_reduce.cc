@@ -39,7 +39,14 @@ struct ClearingScratch {
     double depth = 0, weight = 0;
     glm::dvec3 pos{0.0};
   };
-  std::vector<uint32_t> by_group;
+  struct Key {  // a penetrating candidate's group key, copied out so that the sort reads one array
+    int patch;
+    double nx, ny, nz;
+    uint32_t i;
+    bool operator<(const Key& o) const { return std::tie(patch, nx, ny, nz, i) < std::tie(o.patch, o.nx, o.ny, o.nz, o.i); }
+    bool same_group(const Key& o) const { return patch == o.patch && nx == o.nx && ny == o.ny && nz == o.nz; }
+  };
+  std::vector<Key> by_group;
   std::vector<Group> groups;
   std::vector<glm::dvec3> v;
 };
@@ -69,21 +76,21 @@ bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepe
   // groups: no search among them). Scratch per thread: a ball resting in a bowl takes this path at
   // every step.
   ClearingScratch& scratch = detail::thread_scratch<ClearingScratch>();
-  std::vector<uint32_t>& by_group = scratch.by_group;
+  // (Keys copied into one array: sorting indices that compared tuples read through the
+  // candidates was 11% of a sphere's query at rest in a bowl.)
+  std::vector<ClearingScratch::Key>& by_group = scratch.by_group;
   by_group.clear();
-  for (uint32_t i = 0; i < cands.size(); ++i)
-    if (cands[i].contact.dist < 0) by_group.push_back(i);
-  auto key = [&](uint32_t i) {
+  for (uint32_t i = 0; i < cands.size(); ++i) {
     const glm::dvec3& n = cands[i].contact.normal;
-    return std::make_tuple(cands[i].patch, n.x, n.y, n.z);
-  };
-  std::sort(by_group.begin(), by_group.end(), [&](uint32_t i, uint32_t j) { return key(i) < key(j) || (key(i) == key(j) && i < j); });
+    if (cands[i].contact.dist < 0) by_group.push_back({cands[i].patch, n.x, n.y, n.z, i});
+  }
+  std::sort(by_group.begin(), by_group.end());
   std::vector<ClearingScratch::Group>& groups = scratch.groups;
   groups.clear();
   int deepest_group = -1;
   for (size_t k = 0; k < by_group.size(); ++k) {
-    const uint32_t i = by_group[k];
-    if (k == 0 || key(i) != key(by_group[k - 1])) groups.push_back(ClearingScratch::Group{&cands[i]});
+    const uint32_t i = by_group[k].i;
+    if (k == 0 || !by_group[k].same_group(by_group[k - 1])) groups.push_back(ClearingScratch::Group{&cands[i]});
     ClearingScratch::Group& G = groups.back();
     const double d = -cands[i].contact.dist;
     G.depth = std::max(G.depth, d), G.weight += d, G.pos += cands[i].contact.pos * d;
