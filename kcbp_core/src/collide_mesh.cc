@@ -41,7 +41,9 @@ struct SlabFrame {
   // the farthest slab of `off`: a lower bound on the distance (the normals are unit); the pair
   // separates when it exceeds the cull distance. Eight independent lanes so that it vectorises,
   // one pass for both the test and the query's separation bound (measured: a second pass for
-  // the bound of a culled pair was 3% of a cold resting query).
+  // the bound of a culled pair was 3% of a cold resting query). An exit after each block of
+  // eight once past the cull distance, where no bound is tracked (after a query's first contact),
+  // cost 1.5-3% more instructions per cold query: the blocks' horizontal max outweighs them.
   float largest_gap(const float* off, const glm::vec3& c, const glm::vec3& e) const {
     const size_t k = nx.size();
     auto gap = [&](size_t j) { return nx[j] * c.x + ny[j] * c.y + nz[j] * c.z - (ax[j] * e.x + ay[j] * e.y + az[j] * e.z) - off[j]; };
