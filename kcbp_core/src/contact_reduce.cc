@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <tuple>
 
 #include <glm/geometric.hpp>
 
@@ -34,22 +33,19 @@ namespace {
 // Returns false where no single direction clears them (pressed from opposite sides) or it would
 // take over 4 times the deepest depth: the caller keeps the deepest.
 struct ClearingScratch {
-  struct Group {
-    const ContactCandidate* first;
-    double depth = 0, weight = 0;
-    glm::dvec3 pos{0.0};
-  };
-  struct Key {  // a penetrating candidate's group key, copied out so that the sort reads one array
-    int patch;
-    double nx, ny, nz;
-    uint32_t i;
-    bool operator<(const Key& o) const { return std::tie(patch, nx, ny, nz, i) < std::tie(o.patch, o.nx, o.ny, o.nz, o.i); }
-    bool same_group(const Key& o) const { return patch == o.patch && nx == o.nx && ny == o.ny && nz == o.nz; }
-  };
-  std::vector<Key> by_group;
-  std::vector<Group> groups;
-  std::vector<glm::dvec3> v;
+  std::vector<glm::dvec3> v;     // the penetrating candidates' clearing vectors
+  std::vector<uint32_t> member;  // the candidate behind each
 };
+
+// A group's centre of pressure: its members' depth-weighted mean position.
+glm::dvec3 group_centre(const std::vector<ContactCandidate>& cands, const ContactCandidate& of) {
+  double weight = 0;
+  glm::dvec3 pos(0.0);
+  for (const ContactCandidate& c : cands)
+    if (c.contact.dist < 0 && c.patch == of.patch && c.contact.normal == of.contact.normal)
+      weight -= c.contact.dist, pos -= c.contact.pos * c.contact.dist;
+  return pos / weight;  // weight >= -of.contact.dist > 0
+}
 
 bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepest, double tolerance, Contact& out) {
   const Contact& d0 = cands[deepest].contact;
@@ -72,47 +68,32 @@ bool clearing_contact(const std::vector<ContactCandidate>& cands, uint32_t deepe
       return true;
     }
   }
-  // Sorted by patch and normal, a group's members are adjacent (a primitive pair has hundreds of
-  // groups: no search among them). Scratch per thread: a ball resting in a bowl takes this path at
-  // every step.
+  // GJK runs over every penetrating candidate's vector, not over the groups' vectors: a group's
+  // shallower members lie on its deepest member's ray beyond it, so they leave the nearest point
+  // of the hull (and its distance) unchanged, and the support never picks them over the deepest.
+  // Only the few spanning candidates then need their group's centre. (Forming every group first,
+  // by sorting the candidates on patch and normal, was 43% of this function for a ball resting in
+  // a bowl, which takes this path at every step.) Scratch per thread.
   ClearingScratch& scratch = detail::thread_scratch<ClearingScratch>();
-  // (Keys copied into one array: sorting indices that compared tuples read through the
-  // candidates was 11% of a sphere's query at rest in a bowl.)
-  std::vector<ClearingScratch::Key>& by_group = scratch.by_group;
-  by_group.clear();
-  for (uint32_t i = 0; i < cands.size(); ++i) {
-    const glm::dvec3& n = cands[i].contact.normal;
-    if (cands[i].contact.dist < 0) by_group.push_back({cands[i].patch, n.x, n.y, n.z, i});
-  }
-  std::sort(by_group.begin(), by_group.end());
-  std::vector<ClearingScratch::Group>& groups = scratch.groups;
-  groups.clear();
-  int deepest_group = -1;
-  for (size_t k = 0; k < by_group.size(); ++k) {
-    const uint32_t i = by_group[k].i;
-    if (k == 0 || !by_group[k].same_group(by_group[k - 1])) groups.push_back(ClearingScratch::Group{&cands[i]});
-    ClearingScratch::Group& G = groups.back();
-    const double d = -cands[i].contact.dist;
-    G.depth = std::max(G.depth, d), G.weight += d, G.pos += cands[i].contact.pos * d;
-    if (i == deepest) deepest_group = static_cast<int>(groups.size() - 1);
-  }
-  for (ClearingScratch::Group& g : groups) g.pos /= g.weight;  // weight > 0: every member penetrates
-  const ClearingScratch::Group& g0 = groups[deepest_group];    // `deepest` penetrates, so it joined a group
-  std::vector<glm::dvec3>& v = scratch.v;  // the groups' clearing vectors
-  v.clear();
-  for (const ClearingScratch::Group& g : groups) v.push_back(g.first->contact.normal / g.depth);
+  std::vector<glm::dvec3>& v = scratch.v;
+  std::vector<uint32_t>& member = scratch.member;
+  v.clear(), member.clear();
+  for (uint32_t i = 0; i < cands.size(); ++i)
+    if (cands[i].contact.dist < 0) v.push_back(cands[i].contact.normal / -cands[i].contact.dist), member.push_back(i);
+  const double depth0 = -d0.dist;  // the deepest group's depth: `deepest` is the deepest candidate
   GjkInput in;
-  in.initial_direction = d0.normal / g0.depth;
+  in.initial_direction = d0.normal / depth0;
   in.separation = INFINITY;  // the distance itself, not a bound
-  in.tolerance = 1e-12 / g0.depth;
+  in.tolerance = 1e-12 / depth0;
   const GjkOutput g = gjk(PointSetSupport<glm::dvec3>{v.data(), static_cast<uint32_t>(v.size())}, OriginSupport{}, in);
   const double w = g.distance;
-  if (g.status != GjkStatus::kNear || g.simplex_size < 1 || !(w * 4 * g0.depth > 1)) return false;
+  if (g.status != GjkStatus::kNear || g.simplex_size < 1 || !(w * 4 * depth0 > 1)) return false;
   out = d0;
   out.normal = g.point_a / w;
   out.dist = -1 / w;
   out.pos = glm::dvec3(0.0);
-  for (int k = 0; k < g.simplex_size; ++k) out.pos += groups[g.simplex_index_a[k]].pos * g.simplex_lambda[k];
+  for (int k = 0; k < g.simplex_size; ++k)
+    out.pos += group_centre(cands, cands[member[g.simplex_index_a[k]]]) * g.simplex_lambda[k];
   return true;
 }
 
