@@ -7,6 +7,7 @@ option(KCBP_BUILD_PLUGIN "Build the MuJoCo plugin and its scene tests" ON)
 option(KCBP_BUILD_GL "Build the OpenGL support search" ON)
 set(KCBP_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
 option(KCBP_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+option(KCBP_AVX "Compile for AVX on x86-64: the instruction set MuJoCo's own 4.0.0 wheel already requires" ON)
 set(KCBP_MUJOCO_DIR "" CACHE PATH "Folder of the mujoco wheel (include/ and libmujoco.so.4.0.0)")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -21,6 +22,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # The support-search reference and every backend must round identically: no FMA contraction.
 add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter)
+# AVX (not AVX2, not FMA) is what the mujoco wheel's libmujoco is compiled for (its mju_dot runs
+# ymm instructions unconditionally), so a CPU that runs MuJoCo runs this too. AVX's three-operand
+# encoding and eight float lanes take 8-11% off the collision queries' instructions (kcbp collide
+# over kcbp_bench_collide's poses); without FMA the float results stay bit for bit the same.
+if(KCBP_AVX AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_compile_options(-mavx)
+endif()
 if(KCBP_SANITIZE)
   add_compile_options(-fsanitize=${KCBP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${KCBP_SANITIZE})

@@ -13,6 +13,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # kcbp_core is static and ends up in a shared module
 # The same rounding as the main build: the support search must match its reference bit for bit.
 add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter)
+# AVX on x86-64, as the main build (../CMakeLists.txt, KCBP_AVX: what the mujoco wheel requires).
+option(KCBP_AVX "Compile for AVX on x86-64" ON)
+if(KCBP_AVX AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_compile_options(-mavx)
+endif()
 
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module OPTIONAL_COMPONENTS Development.SABIModule)
 find_package(nanobind CONFIG REQUIRED)
