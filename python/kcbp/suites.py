@@ -1,5 +1,6 @@
 """The harness's built-in comparisons, each a list of geom pairs with their reference:
-- convex: convex meshes, kcbp against MuJoCo's own hull collision (it is exact for them);
+- convex: convex meshes, kcbp against MuJoCo's own hull collision (not the exact penetration on the
+  finer meshes: truth.convex_penetration, python/README.md);
 - primitives: tessellated primitives under kcbp against MuJoCo's primitive colliders;
 - concave: meshes from the scenes, kcbp and MuJoCo's hull answer against the geometric answer."""
 import os

@@ -92,3 +92,33 @@ def plane_mesh_gap(plane_pos, plane_mat, tris):
     """Lowest height of the surface above a plane (MuJoCo's plane: z = 0 in its frame, infinite)."""
     z = (tris.reshape(-1, 3) - plane_pos) @ plane_mat[:, 2]
     return float(z.min())
+
+
+def convex_penetration(tris_a, tris_b):
+    """The exact penetration of two convex polytopes given as triangles (T, 3, 3) in one frame:
+    (depth, unit axis from A to B), the least overlap over every face normal of both and every
+    cross product of an edge of each (the separating axis theorem). Depth < 0: apart, by at least
+    that much. For checking contacts on tessellated convex meshes, where MuJoCo's own convex answer
+    is not exact (python/README.md)."""
+    va, vb = tris_a.reshape(-1, 3), tris_b.reshape(-1, 3)
+
+    def face_normals(t):
+        n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+        length = np.linalg.norm(n, axis=1)
+        return n[length > 0] / length[length > 0, None]
+
+    def edge_directions(t):
+        e = np.concatenate([t[:, 1] - t[:, 0], t[:, 2] - t[:, 1], t[:, 0] - t[:, 2]])
+        e = e[np.linalg.norm(e, axis=1) > 0]
+        e /= np.linalg.norm(e, axis=1)[:, None]
+        e *= np.where(e[:, :1] < 0, -1.0, 1.0)  # one sign per direction, so that duplicates merge
+        return np.unique(np.round(e, 12), axis=0)
+
+    ea, eb = edge_directions(tris_a), edge_directions(tris_b)
+    cross = np.cross(ea[:, None, :], eb[None, :, :]).reshape(-1, 3)
+    length = np.linalg.norm(cross, axis=1)
+    cross = cross[length > 1e-9] / length[length > 1e-9, None]
+    axes = np.concatenate([face_normals(tris_a), -face_normals(tris_b), cross, -cross])
+    overlap = (va @ axes.T).max(axis=0) - (vb @ axes.T).min(axis=0)
+    k = int(np.argmin(overlap))
+    return float(overlap[k]), axes[k]

@@ -27,6 +27,27 @@ def test_meshes_touch_is_exact_for_cubes():
     assert truth.sphere_mesh_gap([0, 0, 0.8], 0.25, a) == pytest.approx(0.05)
 
 
+def test_convex_penetration_is_the_least_overlap_axis():
+    # Two unit cubes: one face over another (the face normal), and crossed at an edge each, where the
+    # least overlap is along neither cube's faces but the cross product of the two edges.
+    def cube(center, rot=np.eye(3)):
+        c = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)])
+        faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1), (2, 3, 7), (2, 7, 6),
+                 (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
+        return (c @ rot.T + center)[np.array(faces)]
+    d, n = truth.convex_penetration(cube([0, 0, 0]), cube([0, 0, 0.9]))
+    assert d == pytest.approx(0.1) and np.allclose(n, [0, 0, 1])
+    d, n = truth.convex_penetration(cube([0, 0, 0]), cube([0, 0, 1.2]))
+    assert d == pytest.approx(-0.2)
+    c, s = np.cos(np.pi / 4), np.sin(np.pi / 4)
+    about_x = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    about_y = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    a = cube([0, 0, 0], about_x)                              # its top edge runs along x, at z = sqrt(1/2)
+    b = cube([0, 0, 2 * np.sqrt(0.5) - 0.05], about_y)        # its bottom edge along y crosses it, 0.05 deep
+    d, n = truth.convex_penetration(a, b)
+    assert d == pytest.approx(0.05) and np.allclose(np.abs(n), [0, 0, 1])
+
+
 def test_scene_without_plugin_has_none(plugin_loaded):
     path = os.path.join(models_dir(), "scenes", "ball_bowl.xml")
     with_k = mujoco.MjModel.from_xml_string(mjcf.scene_xml(path, True))
@@ -47,8 +68,9 @@ def _cases(suite):
     return {c.name: c for c in suites.SUITES[suite]()}
 
 
-CORE_FAULT = pytest.mark.xfail(strict=True, reason="collision core: mesh-mesh and tessellated-mesh depths/normals "
-                                                   "differ from MuJoCo's exact answer (see out/report.md)")
+CORE_FAULT = pytest.mark.xfail(strict=True, reason="kcbp's own convex answer differs from MuJoCo's hull collision, and "
+                                                   "neither is the exact penetration of these tessellated meshes "
+                                                   "(python/README.md)")
 
 
 @pytest.mark.parametrize("name", list(_cases("convex")))
