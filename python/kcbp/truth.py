@@ -118,7 +118,10 @@ def convex_penetration(tris_a, tris_b):
     cross = np.cross(ea[:, None, :], eb[None, :, :]).reshape(-1, 3)
     length = np.linalg.norm(cross, axis=1)
     cross = cross[length > 1e-9] / length[length > 1e-9, None]
-    axes = np.concatenate([face_normals(tris_a), -face_normals(tris_b), cross, -cross])
+    faces = np.concatenate([face_normals(tris_a), face_normals(tris_b)])
+    # Both signs of every axis: the overlap along any direction bounds the penetration from above,
+    # so extra axes cost nothing in exactness, and the answer does not depend on the winding.
+    axes = np.concatenate([faces, -faces, cross, -cross])
     overlap = (va @ axes.T).max(axis=0) - (vb @ axes.T).min(axis=0)
     k = int(np.argmin(overlap))
     return float(overlap[k]), axes[k]

@@ -30,11 +30,10 @@ def test_meshes_touch_is_exact_for_cubes():
 def test_convex_penetration_is_the_least_overlap_axis():
     # Two unit cubes: one face over another (the face normal), and crossed at an edge each, where the
     # least overlap is along neither cube's faces but the cross product of the two edges.
+    v, f = box_mesh(0.5)
+
     def cube(center, rot=np.eye(3)):
-        c = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)])
-        faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1), (2, 3, 7), (2, 7, 6),
-                 (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
-        return (c @ rot.T + center)[np.array(faces)]
+        return (v @ rot.T + center)[f]
     d, n = truth.convex_penetration(cube([0, 0, 0]), cube([0, 0, 0.9]))
     assert d == pytest.approx(0.1) and np.allclose(n, [0, 0, 1])
     d, n = truth.convex_penetration(cube([0, 0, 0]), cube([0, 0, 1.2]))
