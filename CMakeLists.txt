@@ -24,8 +24,8 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 add_compile_options(-ffp-contract=off -Wall -Wextra -Wno-unused-parameter)
 # AVX (not AVX2, not FMA) is what the mujoco wheel's libmujoco is compiled for (its mju_dot runs
 # ymm instructions unconditionally), so a CPU that runs MuJoCo runs this too. AVX's three-operand
-# encoding and eight float lanes take 8-11% off the collision queries' instructions (kcbp collide
-# over kcbp_bench_collide's poses); without FMA the float results stay bit for bit the same.
+# encoding and eight float lanes take 12-18% off the collision queries' instructions (kcbp collide
+# over kcbp_bench_collide's poses, k 26); without FMA the float results stay bit for bit the same.
 if(KCBP_AVX AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   add_compile_options(-mavx)
 endif()
