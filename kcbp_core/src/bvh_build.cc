@@ -386,6 +386,10 @@ std::shared_ptr<const MeshBvh> build_mesh_bvh(const TriMesh& mesh, const MeshBvh
 
   // Open pieces by ray parity, now that rays can be cast (orient.h).
   detail::orient_open_pieces(b, orientation);
+  // The winding is final: each triangle's area vector shared out to its (welded) corners.
+  b.vertex_areas.assign(b.vertices.size(), glm::dvec3(0.0));
+  for (size_t t = 0; t < nt; ++t)
+    for (uint32_t x : b.triangles[t]) b.vertex_areas[b.weld[x]] += b.triangle_cross[t] * (1.0 / 6.0);
   b.stats.turned_faces = 0;
   for (size_t t = 0; t < nt; ++t) b.stats.turned_faces += b.triangles[t] != mesh.triangles[t];
   b.stats.inside_out = orientation.inside_out;

@@ -2,11 +2,13 @@
 //
 // The intersection curves split into patches (pairs joined when they share a triangle: a curve
 // steps from pair to pair through a shared triangle). Per patch:
-//   normal  the curve-length-weighted mean of n_A - n_B (outward face normals; A to B);
 //   region  the vertices of B inside A: seeds are the vertices of B's cut triangles on A's inner
 //           side of the cut, then a flood over B's (welded) vertex adjacency that stops at cut
 //           triangles, since an edge can only cross A's surface inside a cut triangle; and the
 //           same for A's vertices inside B;
+//   normal  the gradient of the overlap volume from the inside vertices' areas (overlap_gradient);
+//           where no vertex is inside, the curve-length-weighted mean of n_A - n_B (outward face
+//           normals; A to B);
 //   depth   per inside vertex, a ray along the patch normal to the other surface (the exit):
 //           contact at the middle of that chord, distance minus its length.
 // Vertex depths grow from zero as a vertex enters, so contacts change continuously with pose. A
@@ -280,6 +282,29 @@ void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScr
   in.swap(out);
 }
 
+// The mean normal of a patch with vertices inside: the direction in which moving B shrinks the
+// overlap volume fastest, its gradient -(area vector of B's surface inside A) = +(A's inside B),
+// from each side's inside vertices (MeshBvh::vertex_areas: a third of each triangle around
+// them), both sides summed so that the two halves' discretisations average. Else `mean`, the
+// curve-length mean of the cut faces' normals, which it replaces: along a long curved patch that
+// mean weighs each stretch of the curve alike however deep the overlap there, so nothing in it
+// restores a shape pushed off-centre. The nut on its bolt (one helical patch, 11k pairs) had its
+// normal 0.5-0.7 degrees off the bolt's axis from the part-turn no full turn balanced, drifted
+// 150-190 um sideways and tilted by 1 degree before it came to rest at about 4.3 s; by the
+// volume's gradient, whose deeper side weighs more, it stays within 30 um of the axis, tilted
+// 0.13 degrees (nut_bolt.xml, 8 s). A gradient under a thousandth of the area it sums (a pin
+// through a plate, its radial normals cancelling) has no direction: `mean` then.
+glm::dvec3 overlap_gradient(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<InsideVertex>& in_a,
+                            const std::vector<InsideVertex>& in_b, const glm::dvec3& mean) {
+  glm::dvec3 ga(0.0), gb(0.0);
+  double area = 0;
+  for (const auto& v : in_a) ga += a.vertex_areas[v.v], area += glm::length(a.vertex_areas[v.v]);
+  for (const auto& v : in_b) gb += b.vertex_areas[v.v], area += glm::length(b.vertex_areas[v.v]);
+  const glm::dvec3 g = ga - f.rotation * gb;
+  const double len = glm::length(g);
+  return len > 1e-3 * area && len > 0 ? g / len : mean;  // len > 0 guards the division (area 0: no inside vertex)
+}
+
 }  // namespace
 
 void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePose& f,
@@ -367,6 +392,7 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     in_b.clear(), in_a.clear();
     inside_vertices(b, true, f, a, pairs, patch, sc.cut_b, sc, in_b, sc.kept_b);
     inside_vertices(a, false, f, b, pairs, patch, sc.cut_a, sc, in_a, sc.kept_a);
+    n = overlap_gradient(a, b, f, in_a, in_b, n);
     // The lens of this patch (its crossing points, then B's and A's inside vertices), evenly
     // subsampled to about kMaxLensPoints; its thinnest face-normal direction replaces the mean
     // normal. Only the subsample is written (nut_bolt's patch has 26k lens points: copying them

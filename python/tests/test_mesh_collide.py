@@ -284,9 +284,11 @@ def _same_set(x, y, tol=1e-4):
 
 
 def test_a_contact_memory_keeps_a_resting_ring_set_and_gives_way_to_depth():
-    """The scene's ball seated on the torus ring, jittered by micrometres and microradians at every
-    query as a resting body is: re-chosen each query its 4 contacts change (the ring's candidates
-    are nearly equally deep), with a ContactMemory they stay."""
+    """The scene's ball seated 0.5 mm deep on the torus ring, jittered by micrometres and
+    microradians at every query as a resting body is: re-chosen each query its 4 contacts change
+    (the ring's candidates are nearly equally deep), with a ContactMemory they stay. (Seated 0.3 mm
+    deep and 0.3 mm off the axis, the pose this test used before patch normals followed the overlap
+    volume's gradient, the plain set no longer changes.)"""
     ring, ball, seat = _ring_and_ball()
     rng = np.random.default_rng(4)
     memory = kcbp.ContactMemory()
@@ -295,7 +297,7 @@ def test_a_contact_memory_keeps_a_resting_ring_set_and_gives_way_to_depth():
     prev_plain = prev_memory = None
     for i in range(60):
         a = 2e-6 * rng.standard_normal()
-        pose_b = (np.array([seat - 0.0003, 0.0003, 0]) + 1e-7 * rng.standard_normal(3), [np.cos(a), 0, np.sin(a), 0])
+        pose_b = (np.array([seat - 0.0005, 0, 0]) + 1e-7 * rng.standard_normal(3), [np.cos(a), 0, np.sin(a), 0])
         plain = kcbp.collide(ring, None, ball, pose_b)
         kept = kcbp.collide(ring, None, ball, pose_b, memory=memory)
         assert len(plain) == len(kept) == 4 and memory.count == 4

@@ -50,6 +50,9 @@ class MeshBvh {
   std::vector<uint32_t> weld;       // (V) representative vertex of each vertex's position
   std::vector<uint32_t> adj_begin;  // (V + 1)
   std::vector<uint32_t> adj;        // neighbour vertex indices (representatives)
+  // (V) at each representative, a third of the area vectors (area times outward normal) of the
+  // triangles around it, zero elsewhere: summed over a region's vertices, its outward area vector.
+  std::vector<glm::dvec3> vertex_areas;
   // The hierarchy.
   std::vector<glm::dvec3> normals;        // (k) unit, shared by every node
   std::vector<glm::vec3> normals_f;       // (k) the same in float, for the slab tests
@@ -69,7 +72,7 @@ class MeshBvh {
   size_t heap_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return name.capacity() + bytes(vertices) + bytes(triangles) + bytes(triangle_normals) + bytes(triangle_cross) + bytes(weld) +
-           bytes(adj_begin) + bytes(adj) + bytes(normals) + bytes(normals_f) + bytes(nodes) + bytes(offsets) + bytes(node_vertices) +
+           bytes(adj_begin) + bytes(adj) + bytes(vertex_areas) + bytes(normals) + bytes(normals_f) + bytes(nodes) + bytes(offsets) + bytes(node_vertices) +
            bytes(leaf_triangles) + bytes(parent) + bytes(leaf_of_triangle) + bytes(leaf_boxes);
   }
   const float* node_offsets(uint32_t node) const { return &offsets[size_t(node) * normals.size()]; }
