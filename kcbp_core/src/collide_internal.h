@@ -113,9 +113,10 @@ bool remembered_contacts(const std::vector<ContactCandidate>& candidates, int ma
 // Persistence (CollideOptions::persist, kcbp/collide.h: ContactMemory): where the memory holds
 // contacts found at a pose from which B's points within `reach` of B's origin have since moved
 // less than o.persist x size, with the same margin and cap, writes them carried to pose f into
-// out (world frame) and returns true. contact_memory.cc.
+// out (world frame) and returns true. Mesh against mesh (a and b given), a contact that measured a
+// vertex inside the other mesh by a ray has its depth carried as that ray's. contact_memory.cc.
 bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Pose& pose_a, const RelativePose& f,
-                        double reach, double size, CollideResult& out);
+                        double reach, double size, CollideResult& out, const MeshBvh* a = nullptr, const MeshBvh* b = nullptr);
 
 // Tracking (CollideOptions::track, kcbp/collide.h: ContactMemory). A fingerprint of the
 // intersecting triangle pairs, in their order; then, where the memory's contacts may be tracked

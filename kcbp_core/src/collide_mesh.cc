@@ -583,7 +583,7 @@ int collide(const MeshBvh& a, const Pose& pose_a, const MeshBvh& b, const Pose& 
   const RelativePose f = detail::relative_pose(pose_a, pose_b, "collide(mesh, mesh)");
   const BvhNode& root_b = b.nodes[0];
   const double reach_b = glm::length(glm::dvec3(root_b.center)) + double(root_b.radius);  // |x| <= |c| + r over B's points
-  if (detail::persisted_contacts(memory, o, pose_a, f, reach_b, std::min(a.length_scale, b.length_scale), out))
+  if (detail::persisted_contacts(memory, o, pose_a, f, reach_b, std::min(a.length_scale, b.length_scale), out, &a, &b))
     return static_cast<int>(out.contacts.size());
   if (cache && !o.boolean_only && cache->apart && cache->a == &a && cache->b == &b) {
     // Apart by more than the margin plus the motion since the certificate: no contact (a NaN

@@ -51,6 +51,57 @@ constexpr double kPersistStep = 0.1;
 // false for NaN and infinities too).
 bool unit_normal(const glm::dvec3& n) { return std::abs(glm::dot(n, n) - 1) < 1e-9; }
 
+// Persistence between meshes. A contact that measured a vertex inside the other mesh has its
+// depth from a ray along the patch normal n to the face it exits (tri_a for B's vertex, tri_b
+// for A's). The chord then changes with the motion d of B at the contact as d.m / n.m, m that
+// face's normal (A's frame): the plane it ends on moves, or the vertex moves against it. Carried
+// along n alone (d.n, exact for a closest-point contact, whose normal is the face's) the depth
+// was wrong to first order wherever n is not the face's normal: the nut's patch normal lies along
+// its bolt's axis and its flanks 60 degrees off it, so a sideways motion within the tolerance left
+// the carried depths as they were where the next query found them changed by 1.7 times that
+// motion. (That alone did not stop the nut rocking: one_curved_normal below did.) m for any other
+// contact is n.
+glm::dvec3 exit_normal(const ContactMemory& memory, int k, const RelativePose& f, const MeshBvh& a, const MeshBvh& b) {
+  const glm::dvec3& n = memory.normal[k];
+  if (memory.vert_b[k] >= 0 && memory.vert_a[k] < 0) {
+    const int32_t t = memory.tri_a[k];
+    return t >= 0 && static_cast<size_t>(t) < a.triangles.size() ? a.triangle_normals[t] : glm::dvec3(0.0);
+  }
+  if (memory.vert_a[k] >= 0 && memory.vert_b[k] < 0) {
+    const int32_t t = memory.tri_b[k];
+    return t >= 0 && static_cast<size_t>(t) < b.triangles.size() ? f.rotation * b.triangle_normals[t] : glm::dvec3(0.0);
+  }
+  return n;
+}
+
+// Every contact on one normal that some of their exit faces lie well off (a curved patch: the nut's
+// helical flanks, 60 degrees off its normal along the bolt's axis). Like a lone contact, such a set
+// is held sideways only by its normal's turn, which a carried contact lacks: carried within the
+// tolerance, the nut drifted and was jolted back at each query, rocking at |w| 5e-3 rad/s and
+// turning down its thread by 0.1 degrees a second, where queried at every step it came to rest by
+// 0.5 s. Such a set is carried within a tenth of the tolerance in all (kCurvedTolerance; at 0.3
+// the nut began to rock again after 5 s), its motion per query held to the usual tenth of the
+// whole tolerance (held to a tenth of its own, the resting nut was queried at half its steps, 1.1
+// ms a step against 0.2 ms). Contacts on several normals (the ball on the torus ring: the ring's
+// axis and 53 degrees) or on the faces' own (a flat contact) restore through their depths, and
+// keep the whole tolerance.
+constexpr double kCurvedExit = 0.985;  // cos 10 degrees
+constexpr double kCurvedTolerance = 0.1;
+bool one_curved_normal(const ContactMemory& memory, const RelativePose& f, const MeshBvh& a, const MeshBvh& b) {
+  const int count = std::min(memory.count, ContactMemory::kMax);
+  const glm::dvec3& n = memory.normal[0];
+  bool off = false;
+  for (int k = 0; k < count; ++k) {
+    if (!(glm::dot(memory.normal[k], n) > 1 - 1e-12)) return false;
+    off = off || !(std::abs(glm::dot(exit_normal(memory, k, f, a, b), n)) > kCurvedExit);  // A's exits (B's faces) face against n
+  }
+  return off;
+}
+
+// A ray leaving a face this obliquely (84 degrees) or more has a depth too sensitive to the motion
+// to carry (a zero-area face, normal zero, too): the query measures it again.
+constexpr double kLeastExitCosine = 0.1;
+
 }  // namespace
 
 bool remembered_contacts(const std::vector<ContactCandidate>& cands, int max_contacts, double spacing,
@@ -96,10 +147,11 @@ bool remembered_contacts(const std::vector<ContactCandidate>& cands, int max_con
 // Measured step at rest, queried every step / carried (tolerance 3e-5): ball on ring 58 / 4.7 us,
 // nut on bolt 1916 / 92 us, mug on peg 10.9 / 5.0 us; the bowl stack keeps moving (no gain).
 bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Pose& pose_a, const RelativePose& f,
-                        double reach, double size, CollideResult& out) {
+                        double reach, double size, CollideResult& out, const MeshBvh* a, const MeshBvh* b) {
   if (!memory || !(o.persist > 0) || o.boolean_only || o.want_pairs) return false;
   if (!memory->posed || memory->count <= 1 || memory->margin != o.margin || memory->max_contacts != o.max_contacts) return false;
-  if (!(motion_bound(reach, memory->rotation, memory->translation, f.rotation, f.translation) <= o.persist * size)) return false;
+  const double tolerance = o.persist * size * (a && b && one_curved_normal(*memory, f, *a, *b) ? kCurvedTolerance : 1.0);
+  if (!(motion_bound(reach, memory->rotation, memory->translation, f.rotation, f.translation) <= tolerance)) return false;
   if (!(motion_bound(reach, memory->last_rotation, memory->last_translation, f.rotation, f.translation) <= kPersistStep * o.persist * size)) return false;
   // The memory is the caller's state (the plugin's plugin_state, which mj_setState may fill with
   // anything): carried only where every contact is one a query could have found: finite, a unit
@@ -111,6 +163,7 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
     const bool sane = std::abs(memory->dist[k]) <= size + o.margin && unit_normal(n) && glm::length(in_b) <= reach + size &&
                       glm::length(f.apply(in_b) - on_a) <= size;  // false for NaN and infinities too
     if (!sane) return false;
+    if (a && b && !(std::abs(glm::dot(exit_normal(*memory, k, f, *a, *b), n)) >= kLeastExitCosine)) return false;
   }
   memory->last_rotation = f.rotation, memory->last_translation = f.translation;
   out.contacts.clear();
@@ -120,7 +173,10 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
     const glm::dvec3 on_a = memory->in_a[k], on_b = f.apply(memory->in_b[k]);
     Contact c;
     c.normal = memory->normal[k];
-    c.dist = memory->dist[k] + glm::dot(on_b - on_a, c.normal);
+    // A ray's depth: its chord from the vertex along the normal to the face it exits, which
+    // moves with that face's plane (exit_normal).
+    const glm::dvec3 along = a && b ? exit_normal(*memory, k, f, *a, *b) : c.normal;
+    c.dist = memory->dist[k] + glm::dot(on_b - on_a, along) / glm::dot(c.normal, along);
     if (!(c.dist <= o.margin)) continue;  // moved out of the margin
     c.pos = 0.5 * (on_a + on_b);
     c.tri_a = memory->tri_a[k], c.tri_b = memory->tri_b[k];

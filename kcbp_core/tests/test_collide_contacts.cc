@@ -298,9 +298,10 @@ TEST(Contacts, MemoryKeepsARestingSetAndGivesWayToADeeperContact) {
 }
 
 // Persistence (CollideOptions::persist): a slowly moving pair answers from its memory, each
-// contact carried to the new pose to first order (its distance changed by the motion along its
-// normal), and queries afresh once it has moved the tolerance in all, or a tenth of it in one
-// query, or the margin or cap changed; a lone contact is never carried.
+// contact carried to the new pose to first order (a vertex's ray depth changed by the motion
+// across the face the ray exits, d.m / n.m), and queries afresh once it has moved the tolerance
+// in all, or a tenth of it in one query, or the margin or cap changed; a lone contact is never
+// carried.
 TEST(Contacts, PersistenceCarriesASlowPairsContactsWithinTheTolerance) {
   const auto torus = build_mesh_bvh(test::torus(1.0, 0.4, 48, 24), {});
   const auto ball = build_mesh_bvh(test::icosphere(3, 0.7), {});
@@ -313,16 +314,23 @@ TEST(Contacts, PersistenceCarriesASlowPairsContactsWithinTheTolerance) {
   collide(*torus, Pose{}, *ball, at(rest), o, found, nullptr, &memory);
   ASSERT_EQ(found.contacts.size(), 4u);
   EXPECT_FALSE(found.stats.from_contact_memory);
-  // Lifted by 0.05 of the tolerance: carried, each distance up by the lift along its normal.
+  // Lifted by 0.05 of the tolerance: carried, each ray's chord shortened by the lift across the
+  // face it exits (the ball's vertex against the torus's face, or the torus's against the ball's).
   const glm::dvec3 lift(0, 0, 0.05 * tol);
   collide(*torus, Pose{}, *ball, at(rest + lift), o, r, nullptr, &memory);
   EXPECT_TRUE(r.stats.from_contact_memory);
   ASSERT_EQ(r.contacts.size(), found.contacts.size());
+  int oblique = 0;  // contacts whose exit face lies off their normal: there the rule differs from d.n
   for (size_t i = 0; i < r.contacts.size(); ++i) {
-    EXPECT_NEAR(r.contacts[i].dist, found.contacts[i].dist + glm::dot(lift, found.contacts[i].normal), 1e-12);
+    const Contact& c = found.contacts[i];
+    ASSERT_TRUE((c.vert_b >= 0) != (c.vert_a >= 0)) << "each contact measures a vertex";
+    const glm::dvec3 m = c.vert_b >= 0 ? torus->triangle_normals[c.tri_a] : ball->triangle_normals[c.tri_b];
+    oblique += std::abs(glm::dot(m, c.normal)) < 0.9;
+    EXPECT_NEAR(r.contacts[i].dist, c.dist + glm::dot(lift, m) / glm::dot(c.normal, m), 1e-12);
     EXPECT_EQ(r.contacts[i].normal, found.contacts[i].normal);
     EXPECT_LT(glm::length(r.contacts[i].pos - found.contacts[i].pos), tol);
   }
+  EXPECT_GE(oblique, 1);
   // ... and as deep as a fresh query finds it, to within the tolerance.
   collide(*torus, Pose{}, *ball, at(rest + lift), o, fresh);
   EXPECT_NEAR(r.contacts[0].dist, fresh.contacts[0].dist, tol);

@@ -184,9 +184,17 @@ def test_a_cache_gives_the_plain_answers_along_a_trajectory():
 
 
 def test_persistence_carries_a_slow_pairs_contacts_and_queries_beyond_the_tolerance():
-    """With persist, the ring's 4 contacts are carried while the ball creeps (distances changed by
-    the motion along each normal), and queried afresh once it has crept farther than the tolerance."""
+    """With persist, the ring's 4 contacts are carried while the ball creeps (each vertex's ray depth
+    changed by the motion across the face the ray exits, d.m / n.m), and queried afresh once it has
+    crept farther than the tolerance."""
     ring, ball, seat = _ring_and_ball()
+    shapes = [scene_shape("ball_torus.xml", g) for g in ("torus", "ball")]
+
+    def face_normal(shape, t):
+        a, b, c = shape.vertices[shape.faces[t]]
+        n = np.cross(b - a, c - a)
+        return n / np.linalg.norm(n)
+
     memory = kcbp.ContactMemory()
     at = lambda x: ([seat - 0.0003 + x, 0.0003, 0], [1, 0, 0, 0])
     found = kcbp.collide(ring, None, ball, at(0), memory=memory, persist=3e-5)
@@ -194,7 +202,10 @@ def test_persistence_carries_a_slow_pairs_contacts_and_queries_beyond_the_tolera
     step = 5e-8  # well under a tenth of the tolerance (3e-5 of the ball's box diagonal, 8e-6 here)
     carried = kcbp.collide(ring, None, ball, at(step), memory=memory, persist=3e-5)
     assert carried.stats["from_memory"]
-    np.testing.assert_allclose(carried.dist, found.dist + step * found.normal[:, 0], atol=1e-15)
+    exits = np.array([face_normal(shapes[0], ta) if vb >= 0 else face_normal(shapes[1], tb)
+                      for ta, tb, vb in zip(found.tri_a, found.tri_b, found.vert_b)])
+    assert np.all((found.vert_a >= 0) != (found.vert_b >= 0)), "each contact measures a vertex"
+    np.testing.assert_allclose(carried.dist, found.dist + step * exits[:, 0] / np.sum(found.normal * exits, axis=1), rtol=0, atol=1e-15)
     fresh = kcbp.collide(ring, None, ball, at(step))
     assert abs(carried.dist[0] - fresh.dist[0]) < 1e-6
     sources = [kcbp.collide(ring, None, ball, at(i * step), memory=memory, persist=3e-5).stats["from_memory"] for i in range(2, 400)]

@@ -226,9 +226,12 @@ struct CandidateCache {
 // not run: each remembered contact is carried to the new pose as a persistent contact manifold
 // does (Bullet's refreshContactPoints, PhysX's PCM): its point on A and its point on B move with
 // their shapes, its normal with A, and its distance changes by their relative motion along the
-// normal. Exact to first order in the motion; what it misses is a contact that a fresh query
-// would add, no deeper than persist x size, and the turn of a curved contact's normal within the
-// tolerance (contact_memory.cc: why one contact is never carried).
+// normal (between meshes, a vertex's ray depth by that motion across the face the ray exits; a set
+// of contacts on one normal whose exit faces lie off it, a curved patch, is carried only within a
+// tenth of the tolerance: contact_memory.cc). Exact to first order in the motion; what it misses
+// is a contact that a fresh query would add, no deeper than persist x size, and the turn of a
+// curved contact's normal within the tolerance (contact_memory.cc: why one contact is never
+// carried).
 //
 // Tracking (CollideOptions::track > 0, mesh against mesh): the memory also holds a fingerprint of
 // the intersecting triangle pairs and the pose at the query that last generated its contacts
