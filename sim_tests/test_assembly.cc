@@ -54,6 +54,29 @@ TEST_F(AssemblyTest, NutStaysOnBoltThread) {
   EXPECT_LT(std::hypot(nut[0], nut[1]), 1e-3);
 }
 
+// Released five pitches up its thread, the nut drops onto its flanks and comes to rest centred
+// on the bolt's axis and upright: its contact normal follows the overlap volume's gradient,
+// whose deeper side weighs more, and persistence carries its one curved normal only briefly
+// (contact_memory.cc). Measured at 1.5 s: 14 um off the axis, tilted 0.04 degrees, |qvel| 1e-4.
+// Before both (the curve-length mean normal, carried over the whole tolerance) this test failed
+// on all three: at 1.5 s the nut was still creeping, 199 um off the axis, tilted 0.77 degrees,
+// |qvel| 5.5e-3 (it stopped at about 4.3 s, 190 um off and tilted 1 degree); with the gradient
+// alone it was 25 um off and tilted 0.12 degrees but rocking at 4e-3.
+TEST_F(AssemblyTest, NutComesToRestCentredOnItsBolt) {
+  ModelPtr m = Scene("nut_bolt.xml");
+  ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
+  Run(m.get(), d.get(), 1.5);
+  const mjtNum* nut = BodyPos(m.get(), d.get(), "nut");
+  EXPECT_LT(std::hypot(nut[0], nut[1]), 50e-6) << "off the bolt's axis";
+  const int body = mj_name2id(m.get(), mjOBJ_BODY, "nut");
+  const double tilt = std::acos(std::min(1.0, double(d->xmat[9 * body + 8]))) * 180 / M_PI;  // the nut's z axis against the world's
+  EXPECT_LT(tilt, 0.2) << "degrees";
+  double fastest = 0;
+  for (int i = 0; i < m->nv; ++i) fastest = std::max(fastest, std::fabs(double(d->qvel[i])));
+  EXPECT_LT(fastest, 1e-3);
+}
+
 // The same nut and bolt with every face of both files wound the other way (an exporter's inside-out
 // mesh, which MuJoCo compiles as it is): kcbp turns them back and the nut moves as with the files
 // as shipped. Not bit for bit: MuJoCo's own processing of the turned files differs in its last
