@@ -7,8 +7,8 @@
 //           triangles, since an edge can only cross A's surface inside a cut triangle; and the
 //           same for A's vertices inside B;
 //   normal  the gradient of the overlap volume from the inside vertices' areas (overlap_gradient);
-//           where no vertex is inside, the curve-length-weighted mean of n_A - n_B (outward face
-//           normals; A to B);
+//           where no vertex is inside (or the gradient cancels), the curve-length-weighted mean
+//           of n_A - n_B (outward face normals; A to B);
 //   depth   per inside vertex, a ray along the patch normal to the other surface (the exit):
 //           contact at the middle of that chord, distance minus its length.
 // Vertex depths grow from zero as a vertex enters, so contacts change continuously with pose. A
@@ -291,8 +291,9 @@ void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScr
 // restores a shape pushed off-centre. The nut on its bolt (one helical patch, 11k pairs) had its
 // normal 0.5-0.7 degrees off the bolt's axis from the part-turn no full turn balanced, drifted
 // 150-190 um sideways and tilted by 1 degree before it came to rest at about 4.3 s; by the
-// volume's gradient, whose deeper side weighs more, it stays within 30 um of the axis, tilted
-// 0.13 degrees (nut_bolt.xml, 8 s). A gradient under a thousandth of the area it sums (a pin
+// volume's gradient, whose deeper side weighs more, it rests by 0.6 s, 14 um off the axis and
+// tilted 0.04 degrees (with persistence's rule for such one-normal sets, contact_memory.cc;
+// NutComesToRestCentredOnItsBolt). A gradient under a thousandth of the area it sums (a pin
 // through a plate, its radial normals cancelling) has no direction: `mean` then.
 glm::dvec3 overlap_gradient(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<InsideVertex>& in_a,
                             const std::vector<InsideVertex>& in_b, const glm::dvec3& mean) {
