@@ -11,12 +11,13 @@ DEPTH_TOL = 1e-4    # of the object's size
 ANGLE_TOL = 2.0     # degrees
 
 
-def run_posed(ref_xml, kcbp_xml, poses=1000, seed=0, depth_range=(-0.01, 0.03), truth=None, uniform_share=0.0):
+def run_posed(ref_xml, kcbp_xml, poses=1000, seed=0, depth_range=(-0.01, 0.03), truth=None, uniform_share=0.0, exact=False):
     """Poses B against A: B's centre goes where the reference says they just touch along a random
     direction, then moves in by a depth drawn from depth_range (times the smaller size; negative:
     a gap). A share `uniform_share` of poses instead puts B anywhere within reach (for concave
     shapes, where the reference's touching point is the hull's). `truth(pair_model)` -> bool gives
-    the geometric answer in the kcbp model's state."""
+    the geometric answer in the kcbp model's state. `exact` (two convex meshes): also the exact
+    penetration (truth.convex_penetration) and both answers' normals' angles to its axis."""
     ref, kc = PairModel(ref_xml), PairModel(kcbp_xml)
     # kcbp's core called directly (kcbp.collide), beside the plugin: tells a plugin fault from a core one
     core_a, core_b = kcbp_shape(kc, kc.ga), kcbp_shape(kc, kc.gb)
@@ -56,6 +57,11 @@ def run_posed(ref_xml, kcbp_xml, poses=1000, seed=0, depth_range=(-0.01, 0.03), 
                        angle_core=angle_deg(nr[0], n_c[0]) if len(dr) and len(c) else np.nan)
         if truth is not None:
             row["truth"] = bool(truth(kc))
+        if exact:
+            from .truth import convex_penetration
+            d_x, axis = convex_penetration(kc.world_triangles(kc.ga), kc.world_triangles(kc.gb))
+            row.update(d_exact=d_x, angle_exact_ref=angle_deg(nr[0], axis) if len(dr) else np.nan,
+                       angle_exact_core=angle_deg(n_c[0], axis) if core_ok and len(c) else np.nan)
         rows.append(row)
     out = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     out["size"] = size
@@ -83,6 +89,18 @@ def agrees(rec, depth_tol, angle_tol):
     # a graze may come with any normal: at a vertex-vertex touch the normal is not defined
     both_ok = close & (aligned | (graze_r & graze_k))
     return np.where(both, both_ok, np.where(nr | nk, graze_r & graze_k, True))
+
+
+def exact_summary(rec, depth_tol=1e-4, angle_tol=2.0):
+    """Of the poses that penetrate by the exact answer (run_posed with exact), how many MuJoCo's
+    (ref) and kcbp's core deepest contacts match it: depth within depth_tol of the size, normal
+    within angle_tol degrees."""
+    pen = rec["d_exact"] > 0
+    tol = depth_tol * rec["size"]
+    def ok(d, angle):
+        return pen & (np.abs(-d - rec["d_exact"]) <= tol) & (angle <= angle_tol)  # NaN (no contact) fails both
+    return {"penetrating": int(pen.sum()), "ref_exact": int(ok(rec["d_ref"], rec["angle_exact_ref"]).sum()),
+            "core_exact": int(ok(rec["d_core"], rec["angle_exact_core"]).sum())}
 
 
 def summarize(rec, extra_depth=0.0, extra_angle=0.0):

@@ -19,14 +19,17 @@ COLUMNS = [("pair", "{}"), ("poses", "{}"), ("agree", "{:.1%}"), ("agree_core", 
            ("us ref/kcbp", "{}")]
 
 
-def run_cases(cases, poses, seed, progress=None):
+def run_cases(cases, poses, seed, progress=None, exact=False):
     rows = []
     for i, c in enumerate(cases):
         if progress:
             progress(f"[{i + 1}/{len(cases)}] {c.name}")
         ref_xml, kcbp_xml = c.xml()
-        rec = agreement.run_posed(ref_xml, kcbp_xml, poses=poses, seed=seed + i, truth=c.truth, uniform_share=c.uniform_share)
+        rec = agreement.run_posed(ref_xml, kcbp_xml, poses=poses, seed=seed + i, truth=c.truth, uniform_share=c.uniform_share,
+                                  exact=exact)
         s = agreement.summarize(rec, c.extra_depth, c.extra_angle)
+        if exact:
+            s.update(agreement.exact_summary(rec))
         s["pair"] = c.name
         s["records"] = rec
         rows.append(s)
@@ -64,6 +67,9 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=500, help="simulation steps per run for a model (default 500; 0: none)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", help="also write the summaries as JSON here")
+    ap.add_argument("--exact", action="store_true",
+                    help="convex meshes only: also count the poses where MuJoCo's and kcbp's deepest contact match the "
+                         "exact penetration (brute-force separating axes; slow on fine meshes)")
     args = ap.parse_args(argv)
     if (args.model is None) == (args.suite is None):
         ap.error("give a MODEL.xml or --suite, not both")
@@ -75,8 +81,14 @@ def main(argv=None):
     else:
         from . import scene
         cases = scene.scene_cases(args.model)
-    rows = run_cases(cases, args.poses, args.seed, progress)
+    rows = run_cases(cases, args.poses, args.seed, progress, exact=args.exact)
     print(format_table(rows))
+    if args.exact:
+        print("\nagainst the exact penetration (depth within 1e-4 of the size, normal within 2 degrees):")
+        for s in rows:
+            p = max(1, s["penetrating"])
+            print(f"{s['pair']}: {s['penetrating']} penetrating poses; MuJoCo {s['ref_exact']} ({s['ref_exact'] / p:.0%}), "
+                  f"kcbp core {s['core_exact']} ({s['core_exact'] / p:.0%})")
     out["pairs"] = jsonable(rows)
     if args.model and args.steps > 0:
         from . import scene

@@ -47,6 +47,24 @@ def test_convex_penetration_is_the_least_overlap_axis():
     assert d == pytest.approx(0.05) and np.allclose(np.abs(n), [0, 0, 1])
 
 
+def test_exact_counts_the_poses_where_each_answer_matches_the_separating_axes(plugin_loaded, capsys):
+    """compare --exact on the box-box suite: MuJoCo's box-box EPA matches the exact penetration at
+    most poses (90% at 200); kcbp's core, whose normals never include an edge-edge axis, at fewer
+    (47%). A fault in the counting (all or none matching, penetrating poses miscounted) fails."""
+    case = {c.name: c for c in suites.SUITES["convex"]()}["box-box (meshes)"]
+    ref_xml, kcbp_xml = case.xml()
+    rec = agreement.run_posed(ref_xml, kcbp_xml, poses=40, seed=8, exact=True)
+    s = agreement.exact_summary(rec)
+    assert 20 <= s["penetrating"] <= 40
+    assert s["penetrating"] == int((rec["d_exact"] > 0).sum())
+    assert s["ref_exact"] >= 0.6 * s["penetrating"] and 0 < s["core_exact"] < s["penetrating"]
+    # Loosened tolerances admit at least as many, and a pose apart never counts.
+    loose = agreement.exact_summary(rec, depth_tol=1e-2, angle_tol=20)
+    assert loose["ref_exact"] >= s["ref_exact"] and loose["core_exact"] >= s["core_exact"]
+    assert compare.main(["--suite", "convex", "--poses", "4", "--exact", "--steps", "0"]) == 0
+    assert "against the exact penetration" in capsys.readouterr().out
+
+
 def test_scene_without_plugin_has_none(plugin_loaded):
     path = os.path.join(models_dir(), "scenes", "ball_bowl.xml")
     with_k = mujoco.MjModel.from_xml_string(mjcf.scene_xml(path, True))
