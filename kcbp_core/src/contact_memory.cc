@@ -87,13 +87,12 @@ glm::dvec3 exit_normal(const ContactMemory& memory, int k, const RelativePose& f
 // keep the whole tolerance.
 constexpr double kCurvedExit = 0.985;  // cos 10 degrees
 constexpr double kCurvedTolerance = 0.1;
-bool one_curved_normal(const ContactMemory& memory, const RelativePose& f, const MeshBvh& a, const MeshBvh& b) {
-  const int count = std::min(memory.count, ContactMemory::kMax);
+bool one_curved_normal(const ContactMemory& memory, int count, const glm::dvec3 exits[]) {
   const glm::dvec3& n = memory.normal[0];
   bool off = false;
   for (int k = 0; k < count; ++k) {
     if (!(glm::dot(memory.normal[k], n) > 1 - 1e-12)) return false;
-    off = off || !(std::abs(glm::dot(exit_normal(memory, k, f, a, b), n)) > kCurvedExit);  // A's exits (B's faces) face against n
+    off = off || !(std::abs(glm::dot(exits[k], n)) > kCurvedExit);  // A's exits (B's faces) face against n
   }
   return off;
 }
@@ -150,7 +149,10 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
                         double reach, double size, CollideResult& out, const MeshBvh* a, const MeshBvh* b) {
   if (!memory || !(o.persist > 0) || o.boolean_only || o.want_pairs) return false;
   if (!memory->posed || memory->count <= 1 || memory->margin != o.margin || memory->max_contacts != o.max_contacts) return false;
-  const double tolerance = o.persist * size * (a && b && one_curved_normal(*memory, f, *a, *b) ? kCurvedTolerance : 1.0);
+  const int count = std::min(memory->count, ContactMemory::kMax);
+  glm::dvec3 exits[ContactMemory::kMax];  // each contact's exit face normal (exit_normal), or its own normal
+  for (int k = 0; k < count; ++k) exits[k] = a && b ? exit_normal(*memory, k, f, *a, *b) : memory->normal[k];
+  const double tolerance = o.persist * size * (one_curved_normal(*memory, count, exits) ? kCurvedTolerance : 1.0);
   if (!(motion_bound(reach, memory->rotation, memory->translation, f.rotation, f.translation) <= tolerance)) return false;
   if (!(motion_bound(reach, memory->last_rotation, memory->last_translation, f.rotation, f.translation) <= kPersistStep * o.persist * size)) return false;
   // The memory is the caller's state (the plugin's plugin_state, which mj_setState may fill with
@@ -158,16 +160,16 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
   // normal, a distance within the smaller size (plus the margin), its two points within that size
   // of each other and its point on B within B's reach (a contact 1e300 deep, or that far away,
   // made MuJoCo's accelerations blow up).
-  for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
+  for (int k = 0; k < count; ++k) {
     const glm::dvec3 &on_a = memory->in_a[k], &in_b = memory->in_b[k], &n = memory->normal[k];
     const bool sane = std::abs(memory->dist[k]) <= size + o.margin && unit_normal(n) && glm::length(in_b) <= reach + size &&
                       glm::length(f.apply(in_b) - on_a) <= size;  // false for NaN and infinities too
     if (!sane) return false;
-    if (a && b && !(std::abs(glm::dot(exit_normal(*memory, k, f, *a, *b), n)) >= kLeastExitCosine)) return false;
+    if (!(std::abs(glm::dot(exits[k], n)) >= kLeastExitCosine)) return false;
   }
   memory->last_rotation = f.rotation, memory->last_translation = f.translation;
   out.contacts.clear();
-  for (int k = 0; k < std::min(memory->count, ContactMemory::kMax); ++k) {
+  for (int k = 0; k < count; ++k) {
     // The contact's point on A stays put in A's frame; its point on B moves with B. Their offset
     // along the normal is the change in distance (zero at the pose they were found at).
     const glm::dvec3 on_a = memory->in_a[k], on_b = f.apply(memory->in_b[k]);
@@ -175,8 +177,7 @@ bool persisted_contacts(ContactMemory* memory, const CollideOptions& o, const Po
     c.normal = memory->normal[k];
     // A ray's depth: its chord from the vertex along the normal to the face it exits, which
     // moves with that face's plane (exit_normal).
-    const glm::dvec3 along = a && b ? exit_normal(*memory, k, f, *a, *b) : c.normal;
-    c.dist = memory->dist[k] + glm::dot(on_b - on_a, along) / glm::dot(c.normal, along);
+    c.dist = memory->dist[k] + (a && b ? glm::dot(on_b - on_a, exits[k]) / glm::dot(c.normal, exits[k]) : glm::dot(on_b - on_a, c.normal));
     if (!(c.dist <= o.margin)) continue;  // moved out of the margin
     c.pos = 0.5 * (on_a + on_b);
     c.tri_a = memory->tri_a[k], c.tri_b = memory->tri_b[k];

@@ -6,6 +6,7 @@ import numpy as np
 from ._ext import Mesh, Primitive
 from .collide import collide
 from .posed import PairModel, angle_deg, geom_pose, kcbp_shape, random_direction, random_quat, touching_center
+from .truth import convex_penetration
 
 DEPTH_TOL = 1e-4    # of the object's size
 ANGLE_TOL = 2.0     # degrees
@@ -58,7 +59,6 @@ def run_posed(ref_xml, kcbp_xml, poses=1000, seed=0, depth_range=(-0.01, 0.03), 
         if truth is not None:
             row["truth"] = bool(truth(kc))
         if exact:
-            from .truth import convex_penetration
             d_x, axis = convex_penetration(kc.world_triangles(kc.ga), kc.world_triangles(kc.gb))
             row.update(d_exact=d_x, angle_exact_ref=angle_deg(nr[0], axis) if len(dr) else np.nan,
                        angle_exact_core=angle_deg(n_c[0], axis) if core_ok and len(c) else np.nan)
