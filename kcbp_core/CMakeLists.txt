@@ -26,6 +26,7 @@ add_library(kcbp_core STATIC
   src/collide_plane.cc
   src/contact_reduce.cc
   src/contact_memory.cc
+  src/convex_patch.cc
   src/mesh_contacts.cc
   src/obb.cc
   src/patch_normal.cc

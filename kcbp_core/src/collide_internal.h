@@ -74,6 +74,26 @@ glm::dvec3 thinnest_direction(const MeshBvh& a, const std::vector<IntersectPair>
                               const std::vector<uint32_t>& patch, const std::vector<glm::dvec3>& lens,
                               const glm::dvec3& mean_normal, double* out_width, const std::vector<glm::dvec3>& remembered);
 
+// The separating axis test over a small patch whose two sides are convex near it (convex_patch.cc):
+// the least overlap (A to B) among its cut faces' normals and the cross products of its cut edges
+// that build a face of the Minkowski difference, against `current` (the lens's normal). False
+// where the patch is too large, not convex near it, no axis overlaps less than `current` or the
+// best one does not penetrate.
+struct ConvexPatchAxis {
+  glm::dvec3 normal{0.0};      // A to B, unit
+  double overlap = 0;          // how far B must move along normal to clear A
+  double current_overlap = 0;  // the same along `current`
+  bool edge_edge = false;      // normal is two edges' cross product ...
+  glm::dvec3 point{0.0};       // ... and this is midway between their closest points,
+  int32_t tri_a = -1, tri_b = -1;  // on a triangle of each beside its edge
+};
+bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+                       const std::vector<uint32_t>& patch, const glm::dvec3& current, ConvexPatchAxis* out);
+// Whether the axis's overlap is the real one: B moved out along it by a little less still cuts A
+// (on a piece of a non-convex surface it can be the pieces' hulls' overlap, larger).
+bool convex_patch_tight(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+                        const std::vector<uint32_t>& patch, const ConvexPatchAxis& axis);
+
 // Whether candidate i lies within `spacing` of a kept one (the same point).
 bool near_any(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& kept, uint32_t i, double spacing);
 // The candidates' indices deepest first (kcbp/contacts.h: deeper_contact).

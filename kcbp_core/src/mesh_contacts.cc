@@ -32,6 +32,7 @@ namespace {
 
 constexpr size_t kMaxFlood = 4096;      // inside vertices explored per side and patch
 constexpr size_t kRaysPerSide = 24;     // rays cast per side and patch (deepest half, spread half)
+constexpr double kAxisMargin = 0.02;    // the separating axis replaces the lens's normal where it overlaps this much less
 
 uint32_t find(std::vector<uint32_t>& p, uint32_t i) {
   while (p[i] != i) p[i] = p[p[i]], i = p[i];
@@ -410,6 +411,14 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     }
     double thickness = 0.0;
     n = thinnest_direction(a, pairs, geometry, patch, lens, n, &thickness, sc.remembered);
+    ConvexPatchAxis axis;
+    // Where both sides are convex the lens's width along n is at most the overlap along n, so an axis
+    // overlapping less than that width is better; a tight one (its overlap is the real one, not the
+    // pieces' hulls': convex_patch.cc) competes with the overlap along n itself.
+    const bool by_axis = convex_patch_axis(a, b, f, pairs, patch, n, &axis) &&
+                         (axis.overlap < (1 - kAxisMargin) * thickness ||
+                          (axis.overlap < (1 - kAxisMargin) * axis.current_overlap && convex_patch_tight(a, b, f, pairs, patch, axis)));
+    if (by_axis) n = axis.normal, thickness = axis.overlap;
     double cmin = INFINITY, cmax = -INFINITY;
     for (uint32_t pi : patch)
       for (const glm::dvec3& c : {pairs[pi].p, pairs[pi].q}) cmin = std::min(cmin, glm::dot(n, c)), cmax = std::max(cmax, glm::dot(n, c));
@@ -467,6 +476,15 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
         c.patch = static_cast<int>(pid);
         out.push_back(c);
       }
+    }
+    if (by_axis && axis.edge_edge) {  // the deepest point of an edge-edge crossing, which no vertex measures
+      ContactCandidate c;
+      c.contact.pos = axis.point;
+      c.contact.normal = n;
+      c.contact.dist = -axis.overlap;
+      c.contact.tri_a = axis.tri_a, c.contact.tri_b = axis.tri_b;
+      c.patch = static_cast<int>(pid);
+      out.push_back(c);
     }
   }
 }

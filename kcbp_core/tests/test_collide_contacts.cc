@@ -105,6 +105,40 @@ TEST(Contacts, MeshBoxOnMeshBoxGivesSpreadContactsAtTheRightDepth) {
   }
 }
 
+// A rotation by `angle` about the x (axis 0) or y (axis 1) axis, at t.
+Pose turned(glm::dvec3 t, int axis, double angle) {
+  Pose p = at(t);
+  const double c = std::cos(angle), s = std::sin(angle);
+  const int i = axis == 0 ? 1 : 2, j = axis == 0 ? 2 : 0;  // the plane turned: i to j
+  p.rotation[i][i] = c, p.rotation[j][j] = c, p.rotation[i][j] = s, p.rotation[j][i] = -s;  // glm: [column][row]
+  return p;
+}
+
+// Two unit cubes crossed at an edge each, A turned 30 degrees about y and B 60 degrees about x,
+// so that the top edge of A (along y) and the bottom edge of B (along x) are the highest and
+// lowest, with faces of unequal slopes beside them; pushed 0.01 into each other along z. No
+// vertex is inside the other cube and the least overlap is along the edges' cross product, z: the
+// separating-axis test on the convex patch (convex_patch.cc) must find it, where the lens's
+// thinnest direction leans towards the shallower faces.
+TEST(Contacts, CubesCrossedAtAnEdgeEachGiveTheEdgeEdgeAxisAndDepth) {
+  const auto cube = build_mesh_bvh(test::box({0.5, 0.5, 0.5}, 1), {});
+  const Pose pa = turned({0, 0, 0}, 1, M_PI / 6);
+  Pose pb = turned({0.1, 0.2, 0}, 0, M_PI / 3);
+  double top = -INFINITY, bottom = INFINITY;  // A's highest point, B's lowest (B at height 0)
+  for (const auto& v : cube->vertices) top = std::max(top, (pa.rotation * v).z), bottom = std::min(bottom, (pb.rotation * v).z);
+  const double d = 0.01;
+  pb.translation.z = top - bottom - d;
+  CollideResult r;
+  ASSERT_GE(collide(*cube, pa, *cube, pb, CollideOptions{}, r), 1);
+  EXPECT_NEAR(deepest(r).dist, -d, 1e-9);
+  EXPECT_GT(deepest(r).normal.z, std::cos(1e-6));
+  for (const Contact& c : r.contacts) {
+    EXPECT_GE(c.dist, -d - 1e-9) << "no contact deeper than the overlap";
+    EXPECT_LT(std::abs(c.pos.z - (top - d / 2)), d) << "at the crossing";
+    EXPECT_TRUE(c.tri_a >= 0 && c.tri_a < 12 && c.tri_b >= 0 && c.tri_b < 12) << "names a triangle of each";
+  }
+}
+
 TEST(Contacts, CapsuleAndCylinderLyingOnABox) {
   const auto a = build_mesh_bvh(test::box({1, 1, 0.5}, 2), {});
   Pose lying = at({0, 0, 0.5 + 0.1 - 0.02});

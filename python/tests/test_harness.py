@@ -49,15 +49,19 @@ def test_convex_penetration_is_the_least_overlap_axis():
 
 def test_exact_counts_the_poses_where_each_answer_matches_the_separating_axes(plugin_loaded, capsys):
     """compare --exact on the box-box suite: MuJoCo's box-box EPA matches the exact penetration at
-    most poses (90% at 200); kcbp's core, whose normals never include an edge-edge axis, at fewer
-    (47%). A fault in the counting (all or none matching, penetrating poses miscounted) fails."""
+    most poses (90% at 200); kcbp's core, whose separating-axis test on convex patches includes the
+    edge-edge axes, at least as many (100% at 200). A fault in the counting (penetrating poses
+    miscounted, a count blind to the tolerance) fails."""
     case = {c.name: c for c in suites.SUITES["convex"]()}["box-box (meshes)"]
     ref_xml, kcbp_xml = case.xml()
     rec = agreement.run_posed(ref_xml, kcbp_xml, poses=40, seed=8, exact=True)
     s = agreement.exact_summary(rec)
     assert 20 <= s["penetrating"] <= 40
     assert s["penetrating"] == int((rec["d_exact"] > 0).sum())
-    assert s["ref_exact"] >= 0.6 * s["penetrating"] and 0 < s["core_exact"] < s["penetrating"]
+    assert s["ref_exact"] >= 0.6 * s["penetrating"] and s["core_exact"] >= s["ref_exact"]
+    # Depths off by 1% of the size match nowhere.
+    off = dict(rec, d_ref=rec["d_ref"] - 0.01 * rec["size"], d_core=rec["d_core"] - 0.01 * rec["size"])
+    assert agreement.exact_summary(off) == {"penetrating": s["penetrating"], "ref_exact": 0, "core_exact": 0}
     # Loosened tolerances admit at least as many, and a pose apart never counts.
     loose = agreement.exact_summary(rec, depth_tol=1e-2, angle_tol=20)
     assert loose["ref_exact"] >= s["ref_exact"] and loose["core_exact"] >= s["core_exact"]
@@ -85,8 +89,8 @@ def _cases(suite):
     return {c.name: c for c in suites.SUITES[suite]()}
 
 
-CORE_FAULT = pytest.mark.xfail(strict=True, reason="kcbp's own convex answer differs from MuJoCo's hull collision, and "
-                                                   "neither is the exact penetration of these tessellated meshes "
+CORE_FAULT = pytest.mark.xfail(strict=True, reason="kcbp's own convex answer differs from MuJoCo's hull collision, which "
+                                                   "is not the exact penetration of these tessellated meshes either "
                                                    "(python/README.md)")
 
 

@@ -1,0 +1,207 @@
+// The separating axis test on one small patch whose two sides are convex near it.
+//
+// The lens's thinnest face-normal direction (patch_normal.cc) misses the contacts where the
+// penetration is least along a cross product of two edges (a box's edge across another's), and
+// the rays from inside vertices then measure nothing (no vertex is inside) or too little. Where
+// both sides of a patch are convex near it, the separating axis test over the patch's own features
+// gives the least overlap (Gregorius, "The Separating Axis Test between Convex Polyhedra", GDC
+// 2013): every cut face's normal, and the cross product of each pair of cut edges that builds a
+// face of the Minkowski difference (their Gauss-map arcs cross). Supports along an axis are found
+// by hill climbing over the welded vertex adjacency from the best cut vertex, a few steps at most:
+// exact on a convex neighbourhood, and never less than the cut vertices alone give (a support too
+// small would make an axis look better than it is). Where the cut faces are only a piece of a
+// non-convex surface, the overlap found is that of the pieces' hulls and may exceed the real one;
+// the tight test (B moved out along the axis by 95% of the overlap still cuts A) tells the two
+// apart, and mesh_contacts.cc trusts an untight axis only where it beats the lens's width.
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "collide_internal.h"
+#include "thread_scratch.h"
+
+namespace kcbp::detail {
+namespace {
+
+constexpr double kTightSlack = 0.05;  // the tight test moves B out by this share less than the overlap
+constexpr size_t kMaxFaces = 32;      // cut faces per side: larger patches are not tried
+constexpr int kMaxClimb = 16;         // hill-climbing steps per support: farther, the side is not convex near the patch
+
+// One side of the patch in A's frame: its cut faces and their welded vertices.
+struct Side {
+  const MeshBvh* m = nullptr;
+  const RelativePose* f = nullptr;  // null for A
+  std::vector<uint32_t> faces;
+  std::vector<uint32_t> verts;      // welded
+  std::vector<glm::dvec3> at;       // their positions
+  struct Half { uint32_t u, w, face; };  // a cut face's edge: welded ends u < w
+  std::vector<Half> halves;
+  struct Edge { glm::dvec3 p, q, a, b; uint32_t face; };  // face: one of the two (a triangle index)
+  std::vector<Edge> edges;          // find_edges()
+  glm::dvec3 pos(uint32_t v) const { return f ? f->apply(m->vertices[v]) : m->vertices[v]; }
+  glm::dvec3 normal(uint32_t t) const { return f ? f->rotation * m->triangle_normals[t] : m->triangle_normals[t]; }
+
+  // max over the side's vertices of d . x, climbing from the best cut vertex; false when the climb
+  // does not end within kMaxClimb steps. B's vertices stay in B's frame: d turns instead.
+  bool support(const glm::dvec3& d, double* out) const {
+    const glm::dvec3 dl = f ? glm::transpose(f->rotation) * d : d;
+    const double base = f ? glm::dot(d, f->translation) : 0.0;
+    const auto& x = m->vertices;
+    uint32_t best = verts[0];
+    double value = glm::dot(dl, x[best]);
+    for (uint32_t v : verts)
+      if (const double s = glm::dot(dl, x[v]); s > value) value = s, best = v;
+    for (int step = 0; step < kMaxClimb; ++step) {
+      uint32_t next = best;
+      for (uint32_t e = m->adj_begin[best]; e < m->adj_begin[best + 1]; ++e)
+        if (const double s = glm::dot(dl, x[m->adj[e]]); s > value) value = s, next = m->adj[e];
+      if (next == best) {
+        *out = value + base;
+        return true;
+      }
+      best = next;
+    }
+    return false;
+  }
+
+  // Every cut vertex on or below every cut face's plane (within `tol`).
+  bool convex(double tol) const {
+    for (uint32_t t : faces) {
+      const glm::dvec3 n = normal(t), p = pos(m->weld[m->triangles[t][0]]);
+      if (n == glm::dvec3(0.0)) continue;
+      for (const glm::dvec3& x : at)
+        if (glm::dot(n, x - p) > tol) return false;
+    }
+    return true;
+  }
+
+  // The cut faces' edges that both their faces hold, with those faces' normals (a, b), into edges.
+  void find_edges() {
+    halves.clear(), edges.clear();
+    for (uint32_t i = 0; i < faces.size(); ++i) {
+      const auto& tri = m->triangles[faces[i]];
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t u = m->weld[tri[k]], w = m->weld[tri[(k + 1) % 3]];
+        halves.push_back({std::min(u, w), std::max(u, w), i});
+      }
+    }
+    std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) { return x.u != y.u ? x.u < y.u : x.w < y.w; });
+    for (size_t i = 0; i + 1 < halves.size(); ++i) {
+      const Half &h = halves[i], &g = halves[i + 1];
+      if (h.u != g.u || h.w != g.w) continue;  // an edge held by one cut face only
+      const glm::dvec3 a = normal(faces[h.face]), b = normal(faces[g.face]);
+      ++i;
+      // An edge between two faces of one plane (a flat face's diagonal) is a point on the Gauss map
+      // and crosses no arc.
+      if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0) || glm::dot(a, b) > 1.0 - 1e-12) continue;
+      edges.push_back({pos(h.u), pos(h.w), a, b, faces[h.face]});
+    }
+  }
+};
+
+struct Sides {
+  Side a, b;
+};
+
+// Whether the Gauss-map arcs a-b (A's edge) and c-d (B's edge, its normals negated by the caller)
+// cross: then the two edges build a face of the Minkowski difference (Gregorius).
+bool minkowski_face(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d) {
+  const glm::dvec3 bxa = glm::cross(b, a), dxc = glm::cross(d, c);
+  const double cba = glm::dot(c, bxa), dba = glm::dot(d, bxa), adc = glm::dot(a, dxc), bdc = glm::dot(b, dxc);
+  return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
+}
+
+// The patch's two sides: their distinct cut faces and those faces' welded vertices. False where a
+// side has more than kMaxFaces faces.
+bool cut_sides(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+               const std::vector<uint32_t>& patch, Side* sa, Side* sb) {
+  if (patch.size() > kMaxFaces * kMaxFaces) return false;  // a side has more than kMaxFaces faces: no need to count them
+  sa->m = &a, sb->m = &b, sa->f = nullptr, sb->f = &f;
+  for (Side* s : {sa, sb}) s->faces.clear(), s->verts.clear(), s->at.clear();
+  auto add = [](std::vector<uint32_t>& faces, uint32_t t) {  // at most kMaxFaces distinct: a scan beats a sort
+    if (std::find(faces.begin(), faces.end(), t) != faces.end()) return true;
+    faces.push_back(t);
+    return faces.size() <= kMaxFaces;
+  };
+  for (uint32_t pi : patch)
+    if (!add(sa->faces, pairs[pi].ta) || !add(sb->faces, pairs[pi].tb)) return false;
+  for (Side* s : {sa, sb}) {
+    for (uint32_t t : s->faces)
+      for (uint32_t x : s->m->triangles[t]) s->verts.push_back(s->m->weld[x]);
+    std::sort(s->verts.begin(), s->verts.end());
+    s->verts.erase(std::unique(s->verts.begin(), s->verts.end()), s->verts.end());
+    for (uint32_t v : s->verts) s->at.push_back(s->pos(v));
+  }
+  return true;
+}
+
+}  // namespace
+
+bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+                       const std::vector<uint32_t>& patch, const glm::dvec3& current, ConvexPatchAxis* out) {
+  Sides& scratch = thread_scratch<Sides>();  // kept from query to query: no allocations once grown
+  Side &sa = scratch.a, &sb = scratch.b;
+  if (!cut_sides(a, b, f, pairs, patch, &sa, &sb)) return false;
+  const double tol = 1e-9 * std::max(a.length_scale, b.length_scale);
+  if (!sa.convex(tol) || !sb.convex(tol)) return false;
+  // The overlap along n (A to B): how far B must move along n to clear A.
+  auto overlap = [&](const glm::dvec3& n, double* o) {
+    double ha, hb;
+    if (!sa.support(n, &ha) || !sb.support(-n, &hb)) return false;
+    *o = ha + hb;
+    return true;
+  };
+  double now;
+  if (!overlap(current, &now)) return false;
+  ConvexPatchAxis best;
+  best.overlap = now, best.normal = current;
+  auto consider = [&](const glm::dvec3& n) {
+    double o;
+    if (overlap(n, &o) && o < best.overlap) {
+      best.overlap = o, best.normal = n, best.edge_edge = false;
+      return true;
+    }
+    return false;
+  };
+  for (uint32_t t : sa.faces)
+    if (const glm::dvec3 n = sa.normal(t); n != glm::dvec3(0.0)) consider(n);
+  for (uint32_t t : sb.faces)
+    if (const glm::dvec3 n = sb.normal(t); n != glm::dvec3(0.0)) consider(-n);
+  sa.find_edges(), sb.find_edges();
+  for (const auto& x : sa.edges)
+    for (const auto& y : sb.edges) {
+      if (!minkowski_face(x.a, x.b, -y.a, -y.b)) continue;
+      glm::dvec3 n = glm::cross(x.q - x.p, y.q - y.p);
+      const double len = glm::length(n);
+      if (!(len > 1e-12 * glm::length(x.q - x.p) * glm::length(y.q - y.p))) continue;  // parallel edges
+      n /= len;
+      if (glm::dot(n, x.a + x.b) < 0) n = -n;  // outward from A at its edge
+      if (consider(n)) {
+        glm::dvec3 p, q;
+        closest_segment_segment(x.p, x.q, y.p, y.q, p, q);
+        best.edge_edge = true, best.point = 0.5 * (p + q), best.tri_a = int32_t(x.face), best.tri_b = int32_t(y.face);
+      }
+    }
+  best.current_overlap = now;
+  if (best.normal == current || !(best.overlap > 0)) return false;
+  *out = best;
+  return true;
+}
+
+bool convex_patch_tight(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
+                        const std::vector<uint32_t>& patch, const ConvexPatchAxis& axis) {
+  Sides& scratch = thread_scratch<Sides>();
+  Side &sa = scratch.a, &sb = scratch.b;
+  if (!cut_sides(a, b, f, pairs, patch, &sa, &sb)) return false;
+  const glm::dvec3 shift = (1.0 - kTightSlack) * axis.overlap * axis.normal;
+  for (uint32_t tb : sb.faces) {
+    Tri y = triangle(b, tb, f);
+    for (auto& v : y.v) v += shift;
+    for (uint32_t ta : sa.faces)
+      if (tri_tri_intersect(triangle(a, ta), y)) return true;
+  }
+  return false;
+}
+
+}  // namespace kcbp::detail
