@@ -28,6 +28,34 @@ constexpr double kTightSlack = 0.05;  // the tight test moves B out by this shar
 constexpr size_t kMaxFaces = 32;      // cut faces per side: larger patches are not tried
 constexpr int kMaxClimb = 16;         // hill-climbing steps per support: farther, the side is not convex near the patch
 
+// A set of a patch's few keys (faces, vertices, edges) by open addressing, with a value per key:
+// cheaper than sorting or scanning them. It holds at most half of its 2^kBits slots (callers
+// insert fewer keys than that).
+template <int kBits>
+struct SmallSet {
+  static constexpr size_t kSlots = size_t(1) << kBits;
+  static constexpr uint64_t kEmpty = ~uint64_t(0);
+  uint64_t keys[kSlots];
+  uint32_t values[kSlots];
+  uint32_t used[kSlots / 2];  // the slots taken, emptied again by clear()
+  size_t n_used = 0;
+  SmallSet() { std::fill(keys, keys + kSlots, kEmpty); }
+  void clear() {
+    for (size_t i = 0; i < n_used; ++i) keys[used[i]] = kEmpty;
+    n_used = 0;
+  }
+  // The value kept with `key`; nullptr where the key is new, and then it is kept with `value`.
+  uint32_t* find_or_insert(uint64_t key, uint32_t value) {
+    for (size_t i = (key * 0x9E3779B97F4A7C15ull) >> (64 - kBits);; i = (i + 1) & (kSlots - 1)) {
+      if (keys[i] == key) return &values[i];
+      if (keys[i] == kEmpty) {
+        keys[i] = key, values[i] = value, used[n_used++] = uint32_t(i);
+        return nullptr;
+      }
+    }
+  }
+};
+
 // One side of the patch in A's frame: its cut faces and their welded vertices.
 struct Side {
   const MeshBvh* m = nullptr;
@@ -35,8 +63,9 @@ struct Side {
   std::vector<uint32_t> faces;
   std::vector<uint32_t> verts;      // welded
   std::vector<glm::dvec3> at;       // their positions
-  struct Half { uint32_t u, w, face; };  // a cut face's edge: welded ends u < w
-  std::vector<Half> halves;
+  SmallSet<7> face_set;              // cut_sides(): faces (at most kMaxFaces + 1)
+  SmallSet<8> vert_set;              // cut_sides(): welded vertices (3 a face)
+  SmallSet<8> edge_set;              // find_edges(): welded ends -> the first face holding the edge
   struct Edge { glm::dvec3 p, q, a, b; uint32_t face; };  // face: one of the two (a triangle index)
   std::vector<Edge> edges;          // find_edges()
   glm::dvec3 pos(uint32_t v) const { return f ? f->apply(m->vertices[v]) : m->vertices[v]; }
@@ -78,24 +107,23 @@ struct Side {
 
   // The cut faces' edges that both their faces hold, with those faces' normals (a, b), into edges.
   void find_edges() {
-    halves.clear(), edges.clear();
+    constexpr uint32_t kPaired = ~0u;  // both faces seen (a third, non-manifold, is left out)
+    edge_set.clear(), edges.clear();
     for (uint32_t i = 0; i < faces.size(); ++i) {
       const auto& tri = m->triangles[faces[i]];
       for (int k = 0; k < 3; ++k) {
         const uint32_t u = m->weld[tri[k]], w = m->weld[tri[(k + 1) % 3]];
-        halves.push_back({std::min(u, w), std::max(u, w), i});
+        const uint32_t lo = std::min(u, w), hi = std::max(u, w);
+        uint32_t* first = edge_set.find_or_insert(uint64_t(lo) << 32 | hi, i);
+        if (!first || *first == kPaired) continue;  // an edge seen once so far, or already taken
+        const glm::dvec3 a = normal(faces[*first]), b = normal(faces[i]);
+        const uint32_t face = faces[*first];
+        *first = kPaired;
+        // An edge between two faces of one plane (a flat face's diagonal) is a point on the Gauss
+        // map and crosses no arc.
+        if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0) || glm::dot(a, b) > 1.0 - 1e-12) continue;
+        edges.push_back({pos(lo), pos(hi), a, b, face});
       }
-    }
-    std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) { return x.u != y.u ? x.u < y.u : x.w < y.w; });
-    for (size_t i = 0; i + 1 < halves.size(); ++i) {
-      const Half &h = halves[i], &g = halves[i + 1];
-      if (h.u != g.u || h.w != g.w) continue;  // an edge held by one cut face only
-      const glm::dvec3 a = normal(faces[h.face]), b = normal(faces[g.face]);
-      ++i;
-      // An edge between two faces of one plane (a flat face's diagonal) is a point on the Gauss map
-      // and crosses no arc.
-      if (a == glm::dvec3(0.0) || b == glm::dvec3(0.0) || glm::dot(a, b) > 1.0 - 1e-12) continue;
-      edges.push_back({pos(h.u), pos(h.w), a, b, faces[h.face]});
     }
   }
 };
@@ -118,21 +146,17 @@ bool cut_sides(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const 
                const std::vector<uint32_t>& patch, Side* sa, Side* sb) {
   if (patch.size() > kMaxFaces * kMaxFaces) return false;  // a side has more than kMaxFaces faces: no need to count them
   sa->m = &a, sb->m = &b, sa->f = nullptr, sb->f = &f;
-  for (Side* s : {sa, sb}) s->faces.clear(), s->verts.clear(), s->at.clear();
-  auto add = [](std::vector<uint32_t>& faces, uint32_t t) {  // at most kMaxFaces distinct: a scan beats a sort
-    if (std::find(faces.begin(), faces.end(), t) != faces.end()) return true;
-    faces.push_back(t);
-    return faces.size() <= kMaxFaces;
+  for (Side* s : {sa, sb}) s->faces.clear(), s->verts.clear(), s->at.clear(), s->face_set.clear(), s->vert_set.clear();
+  auto add = [](Side* s, uint32_t t) {
+    if (!s->face_set.find_or_insert(t, 0)) s->faces.push_back(t);
+    return s->faces.size() <= kMaxFaces;
   };
   for (uint32_t pi : patch)
-    if (!add(sa->faces, pairs[pi].ta) || !add(sb->faces, pairs[pi].tb)) return false;
-  for (Side* s : {sa, sb}) {
+    if (!add(sa, pairs[pi].ta) || !add(sb, pairs[pi].tb)) return false;
+  for (Side* s : {sa, sb})
     for (uint32_t t : s->faces)
-      for (uint32_t x : s->m->triangles[t]) s->verts.push_back(s->m->weld[x]);
-    std::sort(s->verts.begin(), s->verts.end());
-    s->verts.erase(std::unique(s->verts.begin(), s->verts.end()), s->verts.end());
-    for (uint32_t v : s->verts) s->at.push_back(s->pos(v));
-  }
+      for (uint32_t x : s->m->triangles[t])
+        if (const uint32_t v = s->m->weld[x]; !s->vert_set.find_or_insert(v, 0)) s->verts.push_back(v), s->at.push_back(s->pos(v));
   return true;
 }
 
