@@ -32,7 +32,7 @@ test: build $(PY_STAMP)
 demo: build $(PY_STAMP)
 	KCBP_PLUGIN=$(CURDIR)/$(BUILD)/lib/libkcbp_collision.so scripts/demo.sh $(BUILD)
 
-bench: build
+bench: build $(PY_STAMP)
 	scripts/bench.sh $(BUILD)
 
 # Sanitizers and fuzzing (issue: hardening): a clang build in build-asan; FUZZ_SECONDS per target.

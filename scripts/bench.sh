@@ -18,3 +18,7 @@ if [ -f out/bench_collide/results.json ]; then
   echo "== FCL OBBRSS on the same meshes and poses"
   .venv/bin/python kcbp_core/bench/fcl_compare.py out/bench_collide | tee out/fcl_compare.md
 fi
+if [ -f out/bench_collide/results.json ]; then
+  echo "== the deepest contacts against the translation that parts the meshes (resting poses)"
+  .venv/bin/python kcbp_core/bench/parting_check.py out/bench_collide --save out/parting_check.json | tee out/parting_check.md
+fi
