@@ -91,7 +91,7 @@ def agrees(rec, depth_tol, angle_tol):
     return np.where(both, both_ok, np.where(nr | nk, graze_r & graze_k, True))
 
 
-def exact_summary(rec, depth_tol=1e-4, angle_tol=2.0):
+def exact_summary(rec, depth_tol=DEPTH_TOL, angle_tol=ANGLE_TOL):
     """Of the poses that penetrate by the exact answer (run_posed with exact), how many MuJoCo's
     (ref) and kcbp's core deepest contacts match it: depth within depth_tol of the size, normal
     within angle_tol degrees."""

@@ -84,7 +84,8 @@ def main(argv=None):
     rows = run_cases(cases, args.poses, args.seed, progress, exact=args.exact)
     print(format_table(rows))
     if args.exact:
-        print("\nagainst the exact penetration (depth within 1e-4 of the size, normal within 2 degrees):")
+        print(f"\nagainst the exact penetration (depth within {agreement.DEPTH_TOL:g} of the size, "
+              f"normal within {agreement.ANGLE_TOL:g} degrees):")
         for s in rows:
             p = max(1, s["penetrating"])
             print(f"{s['pair']}: {s['penetrating']} penetrating poses; MuJoCo {s['ref_exact']} ({s['ref_exact'] / p:.0%}), "
