@@ -43,6 +43,19 @@ ModelPtr MujocoTest::Scene(const std::string& file, Variant variant) {
   return m;
 }
 
+LoadedScene MujocoTest::Load(const std::string& file, Variant variant) {
+  LoadedScene s;
+  s.m = Scene(file, variant);
+  if (s.m) s.d.reset(mj_makeData(s.m.get()));
+  return s;
+}
+
+LoadedScene MujocoTest::LoadAndRun(const std::string& file, Variant variant, double seconds) {
+  LoadedScene s = Load(file, variant);
+  if (s.d) Run(s.m.get(), s.d.get(), seconds);
+  return s;
+}
+
 void MujocoTest::Run(const mjModel* m, mjData* d, double seconds) {
   double end = d->time + seconds;
   while (d->time < end) mj_step(m, d);

@@ -11,6 +11,13 @@
 
 namespace kcbp::sim {
 
+// A compiled scene and a fresh mjData of it; both null where the scene did not compile (the test
+// has failed then). Tests unpack it: auto [m, d] = Load("scene.xml");
+struct LoadedScene {
+  ModelPtr m;
+  DataPtr d;
+};
+
 class MujocoTest : public ::testing::Test {
  protected:
   void SetUp() override;
@@ -19,6 +26,10 @@ class MujocoTest : public ::testing::Test {
   ModelPtr Scene(const std::string& file, Variant variant = Variant::kKcbp);
   // Steps d for `seconds` of simulated time.
   static void Run(const mjModel* m, mjData* d, double seconds);
+  // Scene() and mj_makeData, then (LoadAndRun) Run for `seconds`: the opening of most scene tests.
+  LoadedScene Load(const std::string& file, Variant variant = Variant::kKcbp);
+  LoadedScene LoadAndRun(const std::string& file, double seconds) { return LoadAndRun(file, Variant::kKcbp, seconds); }
+  LoadedScene LoadAndRun(const std::string& file, Variant variant, double seconds);
 };
 
 // Two recorded trajectories (or any mjtNum arrays) equal bit for bit.

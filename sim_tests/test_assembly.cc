@@ -22,10 +22,8 @@ using AssemblyTest = MujocoTest;
 constexpr double kBlockHeight = 0.008992;
 
 TEST_F(AssemblyTest, PegSlidesThroughHoleToTheFloor) {
-  ModelPtr m = Scene("peg_in_hole.xml");
+  auto [m, d] = LoadAndRun("peg_in_hole.xml", 1.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 1.0);
   const mjtNum* peg = BodyPos(m.get(), d.get(), "peg");
   // Inserted the block's full depth: the bottom on the floor, within 1 mm.
   EXPECT_NEAR(peg[2], 0.0, 1e-3);
@@ -33,19 +31,16 @@ TEST_F(AssemblyTest, PegSlidesThroughHoleToTheFloor) {
 }
 
 TEST_F(AssemblyTest, HullKeepsPegOnTopOfBlock) {
-  ModelPtr m = Scene("peg_in_hole.xml", Variant::kHull);
+  auto [m, d] = LoadAndRun("peg_in_hole.xml", Variant::kHull, 1.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 1.0);
   EXPECT_GT(BodyPos(m.get(), d.get(), "peg")[2], kBlockHeight - 1e-3);
 }
 
 // The nut starts threaded, five pitches above its file position: the thread must hold it (it may
 // settle onto the flanks by the thread's clearance, well under 1 mm) and keep it on the axis.
 TEST_F(AssemblyTest, NutStaysOnBoltThread) {
-  ModelPtr m = Scene("nut_bolt.xml");
+  auto [m, d] = Load("nut_bolt.xml");
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
   mj_forward(m.get(), d.get());
   const double z0 = BodyPos(m.get(), d.get(), "nut")[2];
   Run(m.get(), d.get(), 0.3);
@@ -63,10 +58,8 @@ TEST_F(AssemblyTest, NutStaysOnBoltThread) {
 // |qvel| 5.5e-3 (it stopped at about 4.3 s, 190 um off and tilted 1 degree); with the gradient
 // alone it was 25 um off and tilted 0.12 degrees but rocking at 4e-3.
 TEST_F(AssemblyTest, NutComesToRestCentredOnItsBolt) {
-  ModelPtr m = Scene("nut_bolt.xml");
+  auto [m, d] = LoadAndRun("nut_bolt.xml", 1.5);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 1.5);
   const mjtNum* nut = BodyPos(m.get(), d.get(), "nut");
   EXPECT_LT(std::hypot(nut[0], nut[1]), 50e-6) << "off the bolt's axis";
   const int body = mj_name2id(m.get(), mjOBJ_BODY, "nut");
@@ -125,9 +118,8 @@ TEST_F(AssemblyTest, InsideOutNutAndBoltHoldAsShipped) {
 }
 
 TEST_F(AssemblyTest, HullThrowsNutOffBolt) {
-  ModelPtr m = Scene("nut_bolt.xml", Variant::kHull);
+  auto [m, d] = Load("nut_bolt.xml", Variant::kHull);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
   mj_forward(m.get(), d.get());
   const double z0 = BodyPos(m.get(), d.get(), "nut")[2];
   Run(m.get(), d.get(), 0.5);

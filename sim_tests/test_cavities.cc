@@ -19,20 +19,16 @@ constexpr double kTorusZ = 0.04, kMajor = 0.1, kTube = 0.04, kBall = 0.08;
 double TorusRestZ() { return kTorusZ + std::sqrt((kTube + kBall) * (kTube + kBall) - kMajor * kMajor); }
 
 TEST_F(CavityTest, BallRestsInTorusHoleAtGeometricAnswer) {
-  ModelPtr m = Scene("ball_torus.xml");
+  auto [m, d] = LoadAndRun("ball_torus.xml", 2.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
   const mjtNum* ball = BodyPos(m.get(), d.get(), "ball");
   EXPECT_NEAR(ball[2], TorusRestZ(), kRestTolerance);
   EXPECT_NEAR(std::hypot(ball[0], ball[1]), 0.0, kRestTolerance);
 }
 
 TEST_F(CavityTest, HullPutsBallOnTopOfTorus) {
-  ModelPtr m = Scene("ball_torus.xml", Variant::kHull);
+  auto [m, d] = LoadAndRun("ball_torus.xml", Variant::kHull, 2.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
   // The hull's top face is at the tube's top (z 0.08): the ball stays a tube radius too high.
   EXPECT_GT(BodyPos(m.get(), d.get(), "ball")[2], TorusRestZ() + 0.04);
 }
@@ -93,10 +89,8 @@ TEST_F(CavityTest, SpherePrimitiveRestsInTorusHoleOnOneContact) {
 
 // A sphere primitive (sphere-mesh pair, one contact) on the bowl's smooth inner bottom.
 TEST_F(CavityTest, BallRestsOnBowlBottomAtGeometricAnswer) {
-  ModelPtr m = Scene("ball_bowl.xml");
+  auto [m, d] = LoadAndRun("ball_bowl.xml", 2.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
   Vec3 ball = {BodyPos(m.get(), d.get(), "ball")[0], BodyPos(m.get(), d.get(), "ball")[1],
                BodyPos(m.get(), d.get(), "ball")[2]};
   double r = m->geom_size[3 * GeomId(m.get(), "ball")];
@@ -116,10 +110,8 @@ TEST_F(CavityTest, BallRestsOnBowlBottomAtGeometricAnswer) {
 }
 
 TEST_F(CavityTest, HullPutsBallOnBowlLid) {
-  ModelPtr m = Scene("ball_bowl.xml", Variant::kHull);
+  auto [m, d] = LoadAndRun("ball_bowl.xml", Variant::kHull, 2.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
   // The hull closes the bowl at its rim: the ball's bottom stays at or above the rim.
   double r = m->geom_size[3 * GeomId(m.get(), "ball")];
   EXPECT_GT(BodyPos(m.get(), d.get(), "ball")[2] - r, 0.0766 - 2e-3);
@@ -136,19 +128,15 @@ double FloorGapAbovePeg(const mjModel* m, const mjData* d) {
 }
 
 TEST_F(CavityTest, MugHangsOnPegByItsInnerFloor) {
-  ModelPtr m = Scene("mug_peg.xml");
+  auto [m, d] = LoadAndRun("mug_peg.xml", 2.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
   EXPECT_NEAR(FloorGapAbovePeg(m.get(), d.get()), 0.0, kRestTolerance);
   EXPECT_LT(BodyPos(m.get(), d.get(), "mug")[2], 0.1);
 }
 
 TEST_F(CavityTest, HullStopsMugOnPegTop) {
-  ModelPtr m = Scene("mug_peg.xml", Variant::kHull);
+  auto [m, d] = LoadAndRun("mug_peg.xml", Variant::kHull, 2.0);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 2.0);
   // On the hull the mug either balances on its rim plane (gap ~0.09) or topples off the peg (no
   // floor above the peg at all): never on its inner floor.
   EXPECT_GT(std::fabs(FloorGapAbovePeg(m.get(), d.get())), 0.01);

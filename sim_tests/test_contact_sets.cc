@@ -41,9 +41,8 @@ Rest MeasureRest(const mjModel* m, mjData* d) {
 // set alternated at most steps (measured: 285 of 500 steps, |qvel| up to 0.02); with it the set
 // holds and the ball comes to rest.
 TEST_F(ContactSetTest, BallOnTorusRingKeepsItsContactSet) {
-  ModelPtr m = Scene("ball_torus.xml");
+  auto [m, d] = Load("ball_torus.xml");
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
   const Rest with = MeasureRest(m.get(), d.get());
   EXPECT_LE(with.changes, 5) << "of 500 steps";
   EXPECT_LT(with.fastest, 2e-3);
@@ -288,9 +287,8 @@ TEST_F(ContactSetTest, AnyPluginStateGivesFiniteContacts) {
 
 // mj_forward reads the memory and leaves it as it was; mj_resetData clears it.
 TEST_F(ContactSetTest, ForwardLeavesTheMemoryAndResetClearsIt) {
-  ModelPtr m = Scene("ball_torus.xml");
+  auto [m, d] = Load("ball_torus.xml");
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
   while (d->time < 1.5) mj_step(m.get(), d.get());
   const int n = m->plugin_statenum[0];
   std::vector<mjtNum> before(d->plugin_state, d->plugin_state + n);

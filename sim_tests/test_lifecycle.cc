@@ -216,9 +216,8 @@ TEST_F(LifecycleTest, BinaryModelStepsAsItsSource) {
 TEST_F(LifecycleTest, SceneCompiledAgainAfterOtherWorkStepsAlike) {
   std::vector<mjtNum> first;
   {
-    ModelPtr m = Scene("bowl_stack.xml");
+    auto [m, d] = Load("bowl_stack.xml");
     ASSERT_TRUE(m);
-    DataPtr d(mj_makeData(m.get()));
     first = Trajectory(m.get(), d.get(), 300);
   }
   for (const char* other : {"mug_peg.xml", "ball_torus.xml", "mug_hook.xml"}) {

@@ -58,9 +58,8 @@ double QuatAngle(const double a[4], const double b[4]) {
 }
 
 TEST_F(ManipulationTest, GripperLiftsMugAndHoldsItForTwoSeconds) {
-  ModelPtr m = Scene("gripper_mug.xml");
+  auto [m, d] = Load("gripper_mug.xml");
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
   const int lift = ActuatorId(m.get(), "lift"), fingers = ActuatorId(m.get(), "fingers_actuator");
   const int mug = GeomId(m.get(), "mug"), left = GeomId(m.get(), "left_pad"), right = GeomId(m.get(), "right_pad");
   ASSERT_GE(lift, 0);
@@ -183,9 +182,8 @@ double DropToTouch(const std::vector<Triangle>& mug_tris, const Arm& arm, const 
 }
 
 TEST_F(ManipulationTest, MugHangsOnHookByItsHandle) {
-  ModelPtr m = Scene("mug_hook.xml");
+  auto [m, d] = Load("mug_hook.xml");
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
   const int mug = BodyId(m.get(), "mug");
   Run(m.get(), d.get(), 0.5);  // the 1.5 mm drop onto the arm
   double z_min = 1e9, z_max = -1e9;
@@ -213,10 +211,8 @@ TEST_F(ManipulationTest, MugHangsOnHookByItsHandle) {
 }
 
 TEST_F(ManipulationTest, HullDropsMugOffHook) {
-  ModelPtr m = Scene("mug_hook.xml", Variant::kHull);
+  auto [m, d] = LoadAndRun("mug_hook.xml", Variant::kHull, 1.5);
   ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  Run(m.get(), d.get(), 1.5);
   // The hull has no hole: the arm starts inside it, pushes the mug off and it falls to the floor
   // (the hanging height is 0.157; the mug on the floor is under 0.07).
   EXPECT_LT(BodyPos(m.get(), d.get(), "mug")[2], 0.1);
