@@ -296,6 +296,25 @@ void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScr
 // tilted 0.04 degrees (with persistence's rule for such one-normal sets, contact_memory.cc;
 // NutComesToRestCentredOnItsBolt). A gradient under a thousandth of the area it sums (a pin
 // through a plate, its radial normals cancelling) has no direction: `mean` then.
+// Its cost at rest: the gradient steps as vertices enter and leave. The resting nut's 10.6k
+// crossing pairs differ by 2-6 grazing ones from query to query (so tracking, which needs the
+// same set, seldom holds), the vertices at the curve's ends come and go with them, and the
+// normal turns by up to 3 mrad each time (from (-0.8, -1.4)e-3 to (4.2, 1.9)e-3 off the axis,
+// at the same four vertices). Each generated set jolts the nut a little, which keeps it moving at
+// |w| ~1e-4 rad/s and past persistence's tolerance every 20-45 steps: 50 of 1000 resting steps
+// generate (3.5 ms each), most of its resting step time. Tried and dropped (nut_bolt.xml from
+// rest, 10 s):
+// - The exact gradient from the intersection curve (B's surface inside A has the vector area
+//   1/2 sum p x q over the curve's segments run along n_B x n_A; the nut's curve closes to
+//   4e-17 m). Steady from query to query, but 25 mrad off this one at the nut's resting pose:
+//   the nut screwed down its thread (yaw -1.8 degrees, 81 um off its axis by 10 s), rocking
+//   between two vertex sets at 1e-2 rad/s.
+// - The seeds' areas weighted by their depth under their nearest cut plane, ramped over w of
+//   the smaller size. At w = 3e-4 the nut came to rest (|qvel| 5e-6 at 10 s; 12 generating steps
+//   in 1000 at rest, 53 against 177 us a step), but at 2e-4 it wandered 164 um off its axis and
+//   at 4e-4 and 5e-4 it left its bolt: no margin either side.
+// - A remembered normal within 0.5 degrees of the choice kept as it is (patch_normal.cc's
+//   hysteresis without its "the choice already" exit): the nut wandered 240 um and jolted.
 glm::dvec3 overlap_gradient(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<InsideVertex>& in_a,
                             const std::vector<InsideVertex>& in_b, const glm::dvec3& mean) {
   glm::dvec3 ga(0.0), gb(0.0);
