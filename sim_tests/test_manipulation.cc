@@ -58,8 +58,10 @@ double QuatAngle(const double a[4], const double b[4]) {
 }
 
 TEST_F(ManipulationTest, GripperLiftsMugAndHoldsItForTwoSeconds) {
-  auto [m, d] = Load("gripper_mug.xml");
+  // Not Load's structured bindings: the lambdas below capture m and d (C++17 captures no bindings).
+  ModelPtr m = Scene("gripper_mug.xml");
   ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
   const int lift = ActuatorId(m.get(), "lift"), fingers = ActuatorId(m.get(), "fingers_actuator");
   const int mug = GeomId(m.get(), "mug"), left = GeomId(m.get(), "left_pad"), right = GeomId(m.get(), "right_pad");
   ASSERT_GE(lift, 0);
@@ -182,8 +184,10 @@ double DropToTouch(const std::vector<Triangle>& mug_tris, const Arm& arm, const 
 }
 
 TEST_F(ManipulationTest, MugHangsOnHookByItsHandle) {
-  auto [m, d] = Load("mug_hook.xml");
+  // Not Load's structured bindings: the lambdas below capture m and d (C++17 captures no bindings).
+  ModelPtr m = Scene("mug_hook.xml");
   ASSERT_TRUE(m);
+  DataPtr d(mj_makeData(m.get()));
   const int mug = BodyId(m.get(), "mug");
   Run(m.get(), d.get(), 0.5);  // the 1.5 mm drop onto the arm
   double z_min = 1e9, z_max = -1e9;
