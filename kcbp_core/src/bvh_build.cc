@@ -145,6 +145,20 @@ void build_adjacency(MeshBvh& b) {
     std::sort(b.adj.begin() + start, b.adj.end());
     b.adj_begin[v + 1] = static_cast<uint32_t>(b.adj.size());
   }
+  // The triangles around each representative, by counting too (in triangle order, so ascending).
+  b.vertex_triangles_begin.assign(nv + 1, 0);
+  auto corners = [&](size_t t, auto&& visit) {
+    const auto& tri = b.triangles[t];
+    const uint32_t u = b.weld[tri[0]], v = b.weld[tri[1]], w = b.weld[tri[2]];
+    visit(u);
+    if (v != u) visit(v);
+    if (w != u && w != v) visit(w);
+  };
+  for (size_t t = 0; t < b.triangles.size(); ++t) corners(t, [&](uint32_t x) { ++b.vertex_triangles_begin[x + 1]; });
+  for (size_t i = 0; i < nv; ++i) b.vertex_triangles_begin[i + 1] += b.vertex_triangles_begin[i];
+  b.vertex_triangles.resize(b.vertex_triangles_begin[nv]);
+  std::vector<uint32_t> next(b.vertex_triangles_begin.begin(), b.vertex_triangles_begin.end() - 1);
+  for (size_t t = 0; t < b.triangles.size(); ++t) corners(t, [&](uint32_t x) { b.vertex_triangles[next[x]++] = static_cast<uint32_t>(t); });
 }
 
 // A leaf's oriented box about its vertices, or its mesh-frame box (centre and half extents, which

@@ -87,12 +87,21 @@ struct ConvexPatchAxis {
   glm::dvec3 point{0.0};       // ... and this is midway between their closest points,
   int32_t tri_a = -1, tri_b = -1;  // on a triangle of each beside its edge
 };
-bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
-                       const std::vector<uint32_t>& patch, const glm::dvec3& current, ConvexPatchAxis* out);
+// The patch's features: its cut faces, and the faces around the vertices of each side inside the
+// other (welded; `inside_a`, `inside_b`), whose edges the cut faces miss where an edge lies inside
+// the lens (a sphere's facet edge under a cylinder's).
+struct PatchFeatures {
+  const std::vector<IntersectPair>* pairs;
+  const std::vector<uint32_t>* patch;
+  const std::vector<uint32_t>* inside_a;
+  const std::vector<uint32_t>* inside_b;
+};
+bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const PatchFeatures& features,
+                       const glm::dvec3& current, ConvexPatchAxis* out);
 // Whether the axis's overlap is the real one: B moved out along it by a little less still cuts A
 // (on a piece of a non-convex surface it can be the pieces' hulls' overlap, larger).
-bool convex_patch_tight(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
-                        const std::vector<uint32_t>& patch, const ConvexPatchAxis& axis);
+bool convex_patch_tight(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const PatchFeatures& features,
+                        const ConvexPatchAxis& axis);
 
 // Whether candidate i lies within `spacing` of a kept one (the same point).
 bool near_any(const std::vector<ContactCandidate>& candidates, const std::vector<uint32_t>& kept, uint32_t i, double spacing);

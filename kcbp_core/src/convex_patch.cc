@@ -5,8 +5,13 @@
 // the rays from inside vertices then measure nothing (no vertex is inside) or too little. Where
 // both sides of a patch are convex near it, the separating axis test over the patch's own features
 // gives the least overlap (Gregorius, "The Separating Axis Test between Convex Polyhedra", GDC
-// 2013): every cut face's normal, and the cross product of each pair of cut edges that builds a
-// face of the Minkowski difference (their Gauss-map arcs cross). Supports along an axis are found
+// 2013): every face's normal, and the cross product of each pair of edges that builds a face of
+// the Minkowski difference (their Gauss-map arcs cross), over the cut faces and the faces around
+// the vertices inside the other side. Those last hold the edges that lie wholly inside the lens (a
+// faceted sphere's edges under a prism's): with the cut faces alone, cylinder24-sphere400 (python
+// -m kcbp.compare --suite convex --exact, 200 poses) matched the exact penetration at 93 of its 155
+// penetrating poses, with them at 135 (MuJoCo 82); resting queries of kcbp_bench_collide's pairs
+// cost 0.1-0.4% more instructions. Supports along an axis are found
 // by hill climbing over the welded vertex adjacency from the best cut vertex, a few steps at most:
 // exact on a convex neighbourhood, and never less than the cut vertices alone give (a support too
 // small would make an axis look better than it is). Where the cut faces are only a piece of a
@@ -25,7 +30,8 @@ namespace kcbp::detail {
 namespace {
 
 constexpr double kTightSlack = 0.05;  // the tight test moves B out by this share less than the overlap
-constexpr size_t kMaxFaces = 32;      // cut faces per side: larger patches are not tried
+constexpr size_t kMaxCutFaces = 32;   // cut faces per side: larger patches are not tried
+constexpr size_t kMaxFaces = 64;      // faces per side with those around its inside vertices: beyond, neither
 constexpr int kMaxClimb = 16;         // hill-climbing steps per support: farther, the side is not convex near the patch
 
 // A set of a patch's few keys (faces, vertices, edges) by open addressing, with a value per key:
@@ -63,9 +69,9 @@ struct Side {
   std::vector<uint32_t> faces;
   std::vector<uint32_t> verts;      // welded
   std::vector<glm::dvec3> at;       // their positions
-  SmallSet<7> face_set;              // cut_sides(): faces (at most kMaxFaces + 1)
-  SmallSet<8> vert_set;              // cut_sides(): welded vertices (3 a face)
-  SmallSet<8> edge_set;              // find_edges(): welded ends -> the first face holding the edge
+  SmallSet<8> face_set;              // cut_sides(): faces (at most kMaxFaces + 1)
+  SmallSet<9> vert_set;              // cut_sides(): welded vertices (3 a face)
+  SmallSet<9> edge_set;              // find_edges(): welded ends -> the first face holding the edge
   struct Edge { glm::dvec3 p, q, a, b; uint32_t face; };  // face: one of the two (a triangle index)
   std::vector<Edge> edges;          // find_edges()
   glm::dvec3 pos(uint32_t v) const { return f ? f->apply(m->vertices[v]) : m->vertices[v]; }
@@ -140,19 +146,30 @@ bool minkowski_face(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& 
   return cba * dba < 0 && adc * bdc < 0 && cba * bdc > 0;
 }
 
-// The patch's two sides: their distinct cut faces and those faces' welded vertices. False where a
-// side has more than kMaxFaces faces.
-bool cut_sides(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
-               const std::vector<uint32_t>& patch, Side* sa, Side* sb) {
-  if (patch.size() > kMaxFaces * kMaxFaces) return false;  // a side has more than kMaxFaces faces: no need to count them
+// The patch's two sides: their distinct cut faces and the faces around their inside vertices, and
+// those faces' welded vertices. False where a side has more than kMaxFaces faces.
+bool cut_sides(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const PatchFeatures& features, Side* sa, Side* sb) {
+  const std::vector<IntersectPair>& pairs = *features.pairs;
+  const std::vector<uint32_t>& patch = *features.patch;
+  if (patch.size() > kMaxCutFaces * kMaxCutFaces) return false;  // a side has more than kMaxCutFaces faces: no need to count them
   sa->m = &a, sb->m = &b, sa->f = nullptr, sb->f = &f;
   for (Side* s : {sa, sb}) s->faces.clear(), s->verts.clear(), s->at.clear(), s->face_set.clear(), s->vert_set.clear();
-  auto add = [](Side* s, uint32_t t) {
+  auto add = [](Side* s, uint32_t t, size_t limit) {
     if (!s->face_set.find_or_insert(t, 0)) s->faces.push_back(t);
-    return s->faces.size() <= kMaxFaces;
+    return s->faces.size() <= limit;
   };
   for (uint32_t pi : patch)
-    if (!add(sa, pairs[pi].ta) || !add(sb, pairs[pi].tb)) return false;
+    if (!add(sa, pairs[pi].ta, kMaxCutFaces) || !add(sb, pairs[pi].tb, kMaxCutFaces)) return false;
+  // The faces around the inside vertices, where they fit (else the cut faces alone, as before
+  // them: a large patch's inside vertices are not the ones an edge-edge axis needs).
+  for (Side* s : {sa, sb}) {
+    const size_t cut = s->faces.size();
+    bool fits = true;
+    for (uint32_t v : s == sa ? *features.inside_a : *features.inside_b)
+      for (uint32_t i = s->m->vertex_triangles_begin[v]; fits && i < s->m->vertex_triangles_begin[v + 1]; ++i)
+        fits = add(s, s->m->vertex_triangles[i], kMaxFaces);
+    if (!fits) s->faces.resize(cut);
+  }
   for (Side* s : {sa, sb})
     for (uint32_t t : s->faces)
       for (uint32_t x : s->m->triangles[t])
@@ -162,11 +179,11 @@ bool cut_sides(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const 
 
 }  // namespace
 
-bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
-                       const std::vector<uint32_t>& patch, const glm::dvec3& current, ConvexPatchAxis* out) {
+bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const PatchFeatures& features,
+                       const glm::dvec3& current, ConvexPatchAxis* out) {
   Sides& scratch = thread_scratch<Sides>();  // kept from query to query: no allocations once grown
   Side &sa = scratch.a, &sb = scratch.b;
-  if (!cut_sides(a, b, f, pairs, patch, &sa, &sb)) return false;
+  if (!cut_sides(a, b, f, features, &sa, &sb)) return false;
   const double tol = 1e-9 * std::max(a.length_scale, b.length_scale);
   if (!sa.convex(tol) || !sb.convex(tol)) return false;
   // The overlap along n (A to B): how far B must move along n to clear A.
@@ -213,11 +230,11 @@ bool convex_patch_axis(const MeshBvh& a, const MeshBvh& b, const RelativePose& f
   return true;
 }
 
-bool convex_patch_tight(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<IntersectPair>& pairs,
-                        const std::vector<uint32_t>& patch, const ConvexPatchAxis& axis) {
+bool convex_patch_tight(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const PatchFeatures& features,
+                        const ConvexPatchAxis& axis) {
   Sides& scratch = thread_scratch<Sides>();
   Side &sa = scratch.a, &sb = scratch.b;
-  if (!cut_sides(a, b, f, pairs, patch, &sa, &sb)) return false;
+  if (!cut_sides(a, b, f, features, &sa, &sb)) return false;
   const glm::dvec3 shift = (1.0 - kTightSlack) * axis.overlap * axis.normal;
   for (uint32_t tb : sb.faces) {
     Tri y = triangle(b, tb, f);

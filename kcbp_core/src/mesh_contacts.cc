@@ -32,7 +32,8 @@ namespace {
 
 constexpr size_t kMaxFlood = 4096;      // inside vertices explored per side and patch
 constexpr size_t kRaysPerSide = 24;     // rays cast per side and patch (deepest half, spread half)
-constexpr double kAxisMargin = 0.02;    // the separating axis replaces the lens's normal where it overlaps this much less
+constexpr double kAxisMargin = 0.02;
+constexpr size_t kMaxInsideForAxis = 64;  // inside vertices per side whose faces the separating axis test takes    // the separating axis replaces the lens's normal where it overlaps this much less
 
 uint32_t find(std::vector<uint32_t>& p, uint32_t i) {
   while (p[i] != i) p[i] = p[p[i]], i = p[i];
@@ -120,6 +121,7 @@ struct Scratch {
   std::vector<int> id_of;
   std::vector<std::vector<uint32_t>> patches;  // kept with their capacity; the first `num_patches` are in use
   std::vector<InsideVertex> in_b, in_a;
+  std::vector<uint32_t> inside_ids_a, inside_ids_b;  // their welded indices, for convex_patch_axis
   std::vector<glm::dvec3> lens;
   std::vector<double> key;
   PairGeometry geometry;
@@ -434,9 +436,16 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
     // Where both sides are convex the lens's width along n is at most the overlap along n, so an axis
     // overlapping less than that width is better; a tight one (its overlap is the real one, not the
     // pieces' hulls': convex_patch.cc) competes with the overlap along n itself.
-    const bool by_axis = convex_patch_axis(a, b, f, pairs, patch, n, &axis) &&
+    std::vector<uint32_t>&inside_a = sc.inside_ids_a, &inside_b = sc.inside_ids_b;
+    inside_a.clear(), inside_b.clear();
+    if (in_a.size() <= kMaxInsideForAxis && in_b.size() <= kMaxInsideForAxis) {  // more would not fit its face limit
+      for (const auto& v : in_a) inside_a.push_back(v.v);
+      for (const auto& v : in_b) inside_b.push_back(v.v);
+    }
+    const PatchFeatures features{&pairs, &patch, &inside_a, &inside_b};
+    const bool by_axis = convex_patch_axis(a, b, f, features, n, &axis) &&
                          (axis.overlap < (1 - kAxisMargin) * thickness ||
-                          (axis.overlap < (1 - kAxisMargin) * axis.current_overlap && convex_patch_tight(a, b, f, pairs, patch, axis)));
+                          (axis.overlap < (1 - kAxisMargin) * axis.current_overlap && convex_patch_tight(a, b, f, features, axis)));
     if (by_axis) n = axis.normal, thickness = axis.overlap;
     double cmin = INFINITY, cmax = -INFINITY;
     for (uint32_t pi : patch)

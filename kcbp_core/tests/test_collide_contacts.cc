@@ -3,11 +3,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <random>
 
 #include "kcbp/bvh.h"
 #include "kcbp/collide.h"
 #include "kcbp/error.h"
+#include "kcbp/hull.h"
 #include "shapes.h"
 
 namespace kcbp {
@@ -137,6 +139,120 @@ TEST(Contacts, CubesCrossedAtAnEdgeEachGiveTheEdgeEdgeAxisAndDepth) {
     EXPECT_LT(std::abs(c.pos.z - (top - d / 2)), d) << "at the crossing";
     EXPECT_TRUE(c.tri_a >= 0 && c.tri_a < 12 && c.tri_b >= 0 && c.tri_b < 12) << "names a triangle of each";
   }
+}
+
+// The exact penetration of two convex meshes as posed: the least overlap over every face normal
+// of both and every cross product of an edge of each whose Gauss-map arcs cross (the separating
+// axis test, Gregorius), and its axis from A to B.
+struct Penetration {
+  double depth = INFINITY;
+  glm::dvec3 normal{0.0};
+};
+Penetration exact_penetration(const TriMesh& ma, const Pose& pa, const TriMesh& mb, const Pose& pb) {
+  struct Side {
+    std::vector<glm::dvec3> v, face_normals;
+    struct Edge { glm::dvec3 d, n1, n2; };
+    std::vector<Edge> edges;  // between two faces of different planes
+  };
+  auto side = [](const TriMesh& m, const Pose& p) {
+    Side s;
+    for (const auto& x : m.vertices) s.v.push_back(p.rotation * x + p.translation);
+    std::map<std::pair<uint32_t, uint32_t>, size_t> face_of;  // directed edge -> its face
+    for (size_t t = 0; t < m.triangles.size(); ++t) {
+      const auto& tri = m.triangles[t];
+      s.face_normals.push_back(glm::normalize(glm::cross(s.v[tri[1]] - s.v[tri[0]], s.v[tri[2]] - s.v[tri[0]])));
+      for (int k = 0; k < 3; ++k) face_of[{tri[k], tri[(k + 1) % 3]}] = t;
+    }
+    for (const auto& [e, t] : face_of)
+      if (e.first < e.second)
+        if (auto other = face_of.find({e.second, e.first}); other != face_of.end()) {
+          const glm::dvec3 n1 = s.face_normals[t], n2 = s.face_normals[other->second];
+          if (glm::dot(n1, n2) < 1 - 1e-12) s.edges.push_back({s.v[e.second] - s.v[e.first], n1, n2});
+        }
+    return s;
+  };
+  const Side a = side(ma, pa), b = side(mb, pb);
+  Penetration best;
+  auto consider = [&](glm::dvec3 u) {
+    u = glm::normalize(u);
+    double a_hi = -INFINITY, b_lo = INFINITY;
+    for (const auto& x : a.v) a_hi = std::max(a_hi, glm::dot(u, x));
+    for (const auto& x : b.v) b_lo = std::min(b_lo, glm::dot(u, x));
+    if (a_hi - b_lo < best.depth) best = {a_hi - b_lo, u};  // B out along u
+  };
+  for (const auto& n : a.face_normals) consider(n);
+  for (const auto& n : b.face_normals) consider(-n);
+  auto crosses = [](glm::dvec3 p, glm::dvec3 q, glm::dvec3 r, glm::dvec3 s) {  // arcs p-q and r-s
+    const glm::dvec3 qp = glm::cross(q, p), sr = glm::cross(s, r);
+    const double rqp = glm::dot(r, qp), sqp = glm::dot(s, qp), psr = glm::dot(p, sr), qsr = glm::dot(q, sr);
+    return rqp * sqp < 0 && psr * qsr < 0 && rqp * qsr > 0;
+  };
+  for (const auto& x : a.edges)
+    for (const auto& y : b.edges)
+      if (crosses(x.n1, x.n2, -y.n1, -y.n2)) {
+        glm::dvec3 u = glm::cross(x.d, y.d);
+        if (!(glm::length(u) > 1e-12 * glm::length(x.d) * glm::length(y.d))) continue;
+        if (glm::dot(u, x.n1 + x.n2) < 0) u = -u;  // outward from A at its edge
+        consider(u);
+      }
+  return best;
+}
+
+// The convex hull of points as a mesh.
+TriMesh hull_mesh(const std::vector<glm::dvec3>& points) {
+  const ConvexHull h = exact_hull(points);
+  TriMesh m;
+  m.vertices = h.points;
+  m.triangles = h.triangles;
+  return m;
+}
+
+// A 24-sided prism against a 400-point sphere (python's convex suite, cylinder24-sphere400): most
+// of their least overlaps are along the cross product of a prism edge and a sphere edge, and
+// often of a sphere edge inside the prism, under the lens, which no cut face holds. The patch's
+// separating axis test takes the faces around the inside vertices for those (convex_patch.cc);
+// with the cut faces alone it matched 26 of these 40 poses, with them 33.
+TEST(Contacts, PrismAgainstFacetedSphereGetsTheExactPenetration) {
+  std::vector<glm::dvec3> ring, lattice;
+  for (int i = 0; i < 24; ++i)
+    for (double z : {-0.04, 0.04}) ring.push_back({0.02 * std::cos(2 * M_PI * i / 24), 0.02 * std::sin(2 * M_PI * i / 24), z});
+  for (int i = 0; i < 400; ++i) {  // a Fibonacci lattice: nearly uniform faces
+    const double z = 1 - 2 * (i + 0.5) / 400, phi = M_PI * (1 + std::sqrt(5.0)) * (i + 0.5), rho = std::sqrt(1 - z * z);
+    lattice.push_back(0.03 * glm::dvec3(rho * std::cos(phi), rho * std::sin(phi), z));
+  }
+  const TriMesh prism_mesh = hull_mesh(ring), ball_mesh = hull_mesh(lattice);
+  const auto prism = build_mesh_bvh(prism_mesh, {}), ball = build_mesh_bvh(ball_mesh, {});
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  auto rotation = [&] {
+    const glm::dvec4 q = glm::normalize(glm::dvec4(g(rng), g(rng), g(rng), g(rng)));
+    const double w = q.x, x = q.y, y = q.z, z = q.w;
+    return glm::dmat3(glm::dvec3(1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)),
+                      glm::dvec3(2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)),
+                      glm::dvec3(2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)));
+  };
+  int exact = 0, poses = 0;
+  while (poses < 40) {
+    Pose pa, pb;
+    pa.rotation = rotation(), pb.rotation = rotation();
+    // B along a random direction from A, as far out as leaves an exact penetration of 0.5-3 mm
+    // (by bisection on it).
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+    const double target = std::uniform_real_distribution<double>(0.5e-3, 3e-3)(rng);
+    double lo = 0, hi = 0.1;
+    for (int k = 0; k < 30; ++k) {
+      pb.translation = dir * (0.5 * (lo + hi));
+      (exact_penetration(prism_mesh, pa, ball_mesh, pb).depth > target ? lo : hi) = 0.5 * (lo + hi);
+    }
+    pb.translation = dir * lo;
+    const Penetration truth = exact_penetration(prism_mesh, pa, ball_mesh, pb);
+    if (!(truth.depth > 0)) continue;
+    CollideResult r;
+    ASSERT_GE(collide(*prism, pa, *ball, pb, CollideOptions{}, r), 1) << "pose " << poses;
+    ++poses;
+    exact += std::abs(-deepest(r).dist - truth.depth) <= 4e-6 && glm::dot(deepest(r).normal, truth.normal) > std::cos(2 * kDeg);
+  }
+  EXPECT_GE(exact, 30) << "of " << poses << " poses";
 }
 
 TEST(Contacts, CapsuleAndCylinderLyingOnABox) {

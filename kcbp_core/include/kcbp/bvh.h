@@ -50,6 +50,10 @@ class MeshBvh {
   std::vector<uint32_t> weld;       // (V) representative vertex of each vertex's position
   std::vector<uint32_t> adj_begin;  // (V + 1)
   std::vector<uint32_t> adj;        // neighbour vertex indices (representatives)
+  // The triangles around each representative: vertex_triangles[vertex_triangles_begin[v] ..
+  // vertex_triangles_begin[v + 1]), ascending (a triangle with a corner twice is listed once).
+  std::vector<uint32_t> vertex_triangles_begin;  // (V + 1)
+  std::vector<uint32_t> vertex_triangles;        // (at most 3T)
   // (V) at each representative, a third of the area vectors (area times outward normal) of the
   // triangles around it, zero elsewhere: summed over a region's vertices, its outward area vector.
   std::vector<glm::dvec3> vertex_areas;
@@ -72,7 +76,7 @@ class MeshBvh {
   size_t heap_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return name.capacity() + bytes(vertices) + bytes(triangles) + bytes(triangle_normals) + bytes(triangle_cross) + bytes(weld) +
-           bytes(adj_begin) + bytes(adj) + bytes(vertex_areas) + bytes(normals) + bytes(normals_f) + bytes(nodes) + bytes(offsets) + bytes(node_vertices) +
+           bytes(adj_begin) + bytes(adj) + bytes(vertex_triangles_begin) + bytes(vertex_triangles) + bytes(vertex_areas) + bytes(normals) + bytes(normals_f) + bytes(nodes) + bytes(offsets) + bytes(node_vertices) +
            bytes(leaf_triangles) + bytes(parent) + bytes(leaf_of_triangle) + bytes(leaf_boxes);
   }
   const float* node_offsets(uint32_t node) const { return &offsets[size_t(node) * normals.size()]; }
