@@ -308,15 +308,26 @@ void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScr
 // rest, 10 s):
 // - The exact gradient from the intersection curve (B's surface inside A has the vector area
 //   1/2 sum p x q over the curve's segments run along n_B x n_A; the nut's curve closes to
-//   4e-17 m). Steady from query to query, but 25 mrad off this one at the nut's resting pose:
-//   the nut screwed down its thread (yaw -1.8 degrees, 81 um off its axis by 10 s), rocking
-//   between two vertex sets at 1e-2 rad/s.
+//   4e-17 m). A region bounded by several curves needs them all, and they can fall in different
+//   patches (a ball sunk in a torus hole: the band's two rims, so each patch alone gave the
+//   normal upside down); with patches grouped where their floods meet, the unit tests passed and
+//   it agreed with this gradient within 5 degrees at all 400 of the collision bench's deep
+//   icosphere-torus patches (but was 30 degrees or more off at 27-30% of the peg, cup and nut
+//   resting patches, where the vertex areas are coarse). Steady from query to query, but 25 mrad
+//   off this one at the nut's resting pose: the nut screwed down its thread (yaw -1.8 degrees,
+//   81 um off its axis by 10 s), rocking between two vertex sets at 1e-2 rad/s, and the ball in
+//   the torus gained energy. With rays always cast from the vertices the last contacts measured
+//   (pick()), the nut came to rest dead still (|qvel| 1.6e-8 from 4 s: nothing generated at rest),
+//   but 133 um off its axis and tilted 0.47 degrees, and the ball on the torus ring rocked at
+//   0.46 rad/s (those rays alone, with this gradient: the nut 88 um off, the ball at 0.055).
 // - The seeds' areas weighted by their depth under their nearest cut plane, ramped over w of
 //   the smaller size. At w = 3e-4 the nut came to rest (|qvel| 5e-6 at 10 s; 12 generating steps
 //   in 1000 at rest, 53 against 177 us a step), but at 2e-4 it wandered 164 um off its axis and
 //   at 4e-4 and 5e-4 it left its bolt: no margin either side.
-// - A remembered normal within 0.5 degrees of the choice kept as it is (patch_normal.cc's
-//   hysteresis without its "the choice already" exit): the nut wandered 240 um and jolted.
+// - A remembered normal kept as it is within 0.1 or 0.3 degrees of the choice (patch_normal.cc's
+//   "the choice already" case): at 0.1 the nut moved as before (|qvel| 8e-5 at 10 s), at 0.3 it
+//   wandered 180 um and tilted 0.8 degrees by 10 s (keeping any remembered normal within 5% of
+//   the width, there too, 240 um).
 glm::dvec3 overlap_gradient(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const std::vector<InsideVertex>& in_a,
                             const std::vector<InsideVertex>& in_b, const glm::dvec3& mean) {
   glm::dvec3 ga(0.0), gb(0.0);
