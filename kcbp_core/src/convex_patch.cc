@@ -10,8 +10,8 @@
 // the vertices inside the other side. Those last hold the edges that lie wholly inside the lens (a
 // faceted sphere's edges under a prism's): with the cut faces alone, cylinder24-sphere400 (python
 // -m kcbp.compare --suite convex --exact, 200 poses) matched the exact penetration at 93 of its 155
-// penetrating poses, with them at 135 (MuJoCo 82); resting queries of kcbp_bench_collide's pairs
-// cost 0.1-0.4% more instructions. Supports along an axis are found
+// penetrating poses, with them at 135, and at 148 with mesh_contacts.cc's smaller margin for edge-edge
+// axes (MuJoCo 82); resting queries of kcbp_bench_collide's pairs cost 0.1-0.4% more instructions. Supports along an axis are found
 // by hill climbing over the welded vertex adjacency from the best cut vertex, a few steps at most:
 // exact on a convex neighbourhood, and never less than the cut vertices alone give (a support too
 // small would make an axis look better than it is). Where the cut faces are only a piece of a

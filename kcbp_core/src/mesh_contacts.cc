@@ -32,8 +32,13 @@ namespace {
 
 constexpr size_t kMaxFlood = 4096;      // inside vertices explored per side and patch
 constexpr size_t kRaysPerSide = 24;     // rays cast per side and patch (deepest half, spread half)
-constexpr double kAxisMargin = 0.02;
-constexpr size_t kMaxInsideForAxis = 64;  // inside vertices per side whose faces the separating axis test takes    // the separating axis replaces the lens's normal where it overlaps this much less
+constexpr double kAxisMargin = 0.02;    // the separating axis replaces the lens's normal where it overlaps this much less
+// An edge-edge axis needs less: at 2%, cylinder24-sphere400's misses were all edge-edge axes that
+// the test had found (its overlap the exact one) but 0.5-2% under the lens's (python -m
+// kcbp.compare --suite convex --exact, 200 poses: 135 of 155 at 2%, 148 at 0.5%; sphere400-box
+// 151 and 153; the scenes' trajectories over 1.5 s the same bit for bit).
+constexpr double kEdgeAxisMargin = 0.005;
+constexpr size_t kMaxInsideForAxis = 64;  // inside vertices per side whose faces the separating axis test takes
 
 uint32_t find(std::vector<uint32_t>& p, uint32_t i) {
   while (p[i] != i) p[i] = p[p[i]], i = p[i];
@@ -454,9 +459,11 @@ void penetration_candidates(const MeshBvh& a, const MeshBvh& b, const RelativePo
       for (const auto& v : in_b) inside_b.push_back(v.v);
     }
     const PatchFeatures features{&pairs, &patch, &inside_a, &inside_b};
-    const bool by_axis = convex_patch_axis(a, b, f, features, n, &axis) &&
-                         (axis.overlap < (1 - kAxisMargin) * thickness ||
-                          (axis.overlap < (1 - kAxisMargin) * axis.current_overlap && convex_patch_tight(a, b, f, features, axis)));
+    const bool found = convex_patch_axis(a, b, f, features, n, &axis);
+    const double margin = axis.edge_edge ? kEdgeAxisMargin : kAxisMargin;
+    const bool by_axis = found &&
+                         (axis.overlap < (1 - margin) * thickness ||
+                          (axis.overlap < (1 - margin) * axis.current_overlap && convex_patch_tight(a, b, f, features, axis)));
     if (by_axis) n = axis.normal, thickness = axis.overlap;
     double cmin = INFINITY, cmax = -INFINITY;
     for (uint32_t pi : patch)

@@ -211,7 +211,8 @@ TriMesh hull_mesh(const std::vector<glm::dvec3>& points) {
 // of their least overlaps are along the cross product of a prism edge and a sphere edge, and
 // often of a sphere edge inside the prism, under the lens, which no cut face holds. The patch's
 // separating axis test takes the faces around the inside vertices for those (convex_patch.cc);
-// with the cut faces alone it matched 26 of these 40 poses, with them 33.
+// and an edge-edge axis replaces the lens's normal where it overlaps 0.5% less (mesh_contacts.cc).
+// Measured on these 40 poses: 38; 33 with the 2% margin of face axes; 26 with the cut faces alone.
 TEST(Contacts, PrismAgainstFacetedSphereGetsTheExactPenetration) {
   std::vector<glm::dvec3> ring, lattice;
   for (int i = 0; i < 24; ++i)
@@ -252,7 +253,7 @@ TEST(Contacts, PrismAgainstFacetedSphereGetsTheExactPenetration) {
     ++poses;
     exact += std::abs(-deepest(r).dist - truth.depth) <= 4e-6 && glm::dot(deepest(r).normal, truth.normal) > std::cos(2 * kDeg);
   }
-  EXPECT_GE(exact, 30) << "of " << poses << " poses";
+  EXPECT_GE(exact, 35) << "of " << poses << " poses";
 }
 
 TEST(Contacts, CapsuleAndCylinderLyingOnABox) {
