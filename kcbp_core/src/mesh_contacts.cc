@@ -313,13 +313,13 @@ void pick(std::vector<InsideVertex>& in, const std::vector<double>& key, PickScr
 // rest, 10 s):
 // - The exact gradient from the intersection curve (B's surface inside A has the vector area
 //   1/2 sum p x q over the curve's segments run along n_B x n_A; the nut's curve closes to
-//   4e-17 m). A region bounded by several curves needs them all, and they can fall in different
-//   patches (a ball sunk in a torus hole: the band's two rims, so each patch alone gave the
-//   normal upside down); with patches grouped where their floods meet, the unit tests passed and
-//   it agreed with this gradient within 5 degrees at all 400 of the collision bench's deep
-//   icosphere-torus patches (but was 30 degrees or more off at 27-30% of the peg, cup and nut
-//   resting patches, where the vertex areas are coarse). Steady from query to query, but 25 mrad
-//   off this one at the nut's resting pose: the nut screwed down its thread (yaw -1.8 degrees,
+//   4e-17 m). Patch by patch it agreed with this gradient within 5 degrees at all 400 of the
+//   collision bench's deep icosphere-torus patches, but was 30 degrees or more off at 27-30% of
+//   the peg, cup and nut resting patches (where the vertex areas are coarse), and a region
+//   bounded by several curves needs them all, which can fall in different patches (a ball sunk in
+//   a torus hole: the band's two rims, each patch alone giving the normal upside down); with
+//   patches grouped where their floods meet, the unit tests passed. Steady from query to query,
+//   but 25 mrad off this one at the nut's resting pose: the nut screwed down its thread (yaw -1.8 degrees,
 //   81 um off its axis by 10 s), rocking between two vertex sets at 1e-2 rad/s, and the ball in
 //   the torus gained energy. With rays always cast from the vertices the last contacts measured
 //   (pick()), the nut came to rest dead still (|qvel| 1.6e-8 from 4 s: nothing generated at rest),
