@@ -10,10 +10,11 @@
 // the vertices inside the other side. Those last hold the edges that lie wholly inside the lens (a
 // faceted sphere's edges under a prism's): with the cut faces alone, cylinder24-sphere400 (python
 // -m kcbp.compare --suite convex --exact, 200 poses) matched the exact penetration at 93 of its 155
-// penetrating poses, with them at 135, and at 148 with mesh_contacts.cc's smaller margin for edge-edge
-// axes (MuJoCo 82); resting queries of kcbp_bench_collide's pairs cost 0.1-0.4% more instructions. Supports along an axis are found
-// by hill climbing over the welded vertex adjacency from the best cut vertex, a few steps at most:
-// exact on a convex neighbourhood, and never less than the cut vertices alone give (a support too
+// penetrating poses, with them at 135, and at 148 with mesh_contacts.cc's smaller margin for
+// edge-edge axes (MuJoCo 82); resting queries of kcbp_bench_collide's pairs cost 0.1-0.4% more
+// instructions. Supports along an axis are found by hill climbing over the welded vertex
+// adjacency from the best of the patch's vertices, a few steps at most:
+// exact on a convex neighbourhood, and never less than the patch's vertices alone give (a support too
 // small would make an axis look better than it is). Where the cut faces are only a piece of a
 // non-convex surface, the overlap found is that of the pieces' hulls and may exceed the real one;
 // the tight test (B moved out along the axis by 95% of the overlap still cuts A) tells the two
@@ -62,7 +63,8 @@ struct SmallSet {
   }
 };
 
-// One side of the patch in A's frame: its cut faces and their welded vertices.
+// One side of the patch in A's frame: its faces (cut, and around its inside vertices) and their
+// welded vertices.
 struct Side {
   const MeshBvh* m = nullptr;
   const RelativePose* f = nullptr;  // null for A
@@ -77,7 +79,7 @@ struct Side {
   glm::dvec3 pos(uint32_t v) const { return f ? f->apply(m->vertices[v]) : m->vertices[v]; }
   glm::dvec3 normal(uint32_t t) const { return f ? f->rotation * m->triangle_normals[t] : m->triangle_normals[t]; }
 
-  // max over the side's vertices of d . x, climbing from the best cut vertex; false when the climb
+  // max over the side's vertices of d . x, climbing from the best of `verts`; false when the climb
   // does not end within kMaxClimb steps. B's vertices stay in B's frame: d turns instead.
   bool support(const glm::dvec3& d, double* out) const {
     const glm::dvec3 dl = f ? glm::transpose(f->rotation) * d : d;
@@ -100,7 +102,7 @@ struct Side {
     return false;
   }
 
-  // Every cut vertex on or below every cut face's plane (within `tol`).
+  // Every vertex of `verts` on or below every face's plane (within `tol`).
   bool convex(double tol) const {
     for (uint32_t t : faces) {
       const glm::dvec3 n = normal(t), p = pos(m->weld[m->triangles[t][0]]);
@@ -111,7 +113,7 @@ struct Side {
     return true;
   }
 
-  // The cut faces' edges that both their faces hold, with those faces' normals (a, b), into edges.
+  // The edges that two of `faces` hold, with those faces' normals (a, b), into edges.
   void find_edges() {
     constexpr uint32_t kPaired = ~0u;  // both faces seen (a third, non-manifold, is left out)
     edge_set.clear(), edges.clear();
@@ -147,7 +149,7 @@ bool minkowski_face(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& 
 }
 
 // The patch's two sides: their distinct cut faces and the faces around their inside vertices, and
-// those faces' welded vertices. False where a side has more than kMaxFaces faces.
+// those faces' welded vertices. False where a side has more than kMaxCutFaces cut faces.
 bool cut_sides(const MeshBvh& a, const MeshBvh& b, const RelativePose& f, const PatchFeatures& features, Side* sa, Side* sb) {
   const std::vector<IntersectPair>& pairs = *features.pairs;
   const std::vector<uint32_t>& patch = *features.patch;
